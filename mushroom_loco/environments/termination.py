@@ -1,0 +1,33 @@
+"""Absorbing-state checks: when an episode ends because the robot has fallen."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mushroom_loco.environments.state import StateLayout, as_index, roll_pitch
+
+
+class FallCheck:
+    """Fallen when |roll| or |pitch| exceed their limits or the base drops too far below its
+    height at reset. Thesis defaults (seed 002, 4.3): 16°, 11°, 0.24 m, set from the expert
+    data's extremes plus a margin."""
+
+    def __init__(self, layout: StateLayout, max_roll: float = 0.2793, max_pitch: float = 0.192,
+                 max_height_drop: float = 0.24) -> None:
+        self._quat = as_index(layout.base_quat)
+        self._z = int(layout.base_pos[2])
+        self.max_roll = max_roll
+        self.max_pitch = max_pitch
+        self.max_height_drop = max_height_drop
+        self.start_height = np.nan
+
+    def reset(self, qpos: np.ndarray) -> None:
+        self.start_height = float(qpos[self._z])
+
+    def __call__(self, qpos: np.ndarray) -> bool:
+        roll, pitch = roll_pitch(qpos[self._quat])
+        return bool(
+            abs(roll) > self.max_roll
+            or abs(pitch) > self.max_pitch
+            or not qpos[self._z] >= self.start_height - self.max_height_drop  # NaN height falls too
+        )

@@ -1,0 +1,77 @@
+"""Unitree A1 as in the thesis (seed 002, chapter 4): 1 kHz physics, 100 Hz control, torque
+(±34 N·m) or PD position control (kp 100), the walking-direction goal, fall check at 16° roll,
+11° pitch or 0.24 m drop, horizon 1000, γ 0.99.
+
+Tasks: ``straight`` (forward at 0.51 m/s), ``8dir`` (the eight compass directions at 85 % of
+the speed ellipse, start yaw 0) and ``8dir_any_yaw`` (the same, start yaw uniform in (−π, π]).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from mushroom_loco.environments.base import LocoEnv
+from mushroom_loco.environments.control import CONTROL_MODES, make_control
+from mushroom_loco.environments.goals import EIGHT_DIRECTIONS, DirectionSpeedGoal
+from mushroom_loco.environments.initial_state import DatasetStates, DefaultPose
+from mushroom_loco.environments.registry import UnknownEnvironmentError, register_environment
+from mushroom_loco.environments.rewards import Reward
+from mushroom_loco.registry import Registry
+from mushroom_loco.robots import get_robot
+
+
+@dataclass(frozen=True)
+class WalkTask:
+    directions: tuple[float, ...]
+    random_yaw: bool
+
+
+A1_TASKS: Registry[WalkTask] = Registry("UnitreeA1 task", error=UnknownEnvironmentError)
+A1_TASKS.register("straight", WalkTask(directions=(0.0,), random_yaw=False))
+A1_TASKS.register("8dir", WalkTask(directions=EIGHT_DIRECTIONS, random_yaw=False))
+A1_TASKS.register("8dir_any_yaw", WalkTask(directions=EIGHT_DIRECTIONS, random_yaw=True))
+
+
+@register_environment
+class UnitreeA1(LocoEnv):
+    """The thesis's A1 environment.
+
+    Args:
+        task (str, "straight"): one of ``A1_TASKS``;
+        control (str, "torque"): "torque" or "position";
+        dataset (TrajectoryDataset, None): demonstrations to start episodes from (first 45 %
+            of a random trajectory, their goal included); None starts at the default pose;
+        init_fraction (float, 0.45): fraction of each trajectory start states are drawn from;
+        reward (dict, None): weights of environment reward terms (none by default);
+        **kwargs: passed to ``LocoEnv`` (horizon, gamma, seed, n_substeps, timestep, ...).
+    """
+
+    def __init__(self, task: str = "straight", control: str = "torque", dataset=None,
+                 init_fraction: float = 0.45, reward: dict[str, float] | None = None, **kwargs) -> None:
+        robot = get_robot("a1")
+        walk = A1_TASKS.get(task)
+        if control not in CONTROL_MODES:
+            raise UnknownEnvironmentError(
+                f"unknown control mode {control!r} for UnitreeA1; expected one of: {', '.join(sorted(CONTROL_MODES))}"
+            )
+        if dataset is not None:
+            if dataset.robot != robot.name:
+                raise ValueError(f"dataset is for robot {dataset.robot!r}, UnitreeA1 needs 'a1'")
+            initial_state = DatasetStates(dataset, fraction=init_fraction, random_yaw=walk.random_yaw)
+        else:
+            initial_state = DefaultPose(robot.default_qpos, robot.nv, random_yaw=walk.random_yaw)
+        self.task = task
+        super().__init__(
+            robot=robot,
+            control=make_control(control, robot),
+            goal=DirectionSpeedGoal(walk.directions),
+            initial_state=initial_state,
+            reward=Reward(reward),
+            **kwargs,
+        )
+
+    @classmethod
+    def generate(cls, task: str = "straight", control: str = "torque", *args, **kwargs) -> "UnitreeA1":
+        if args:
+            raise UnknownEnvironmentError(f"UnitreeA1 names are 'UnitreeA1.<task>.<control>', got extra parts {args}")
+        return cls(task, control, **kwargs)

@@ -1,0 +1,32 @@
+"""mushroom_loco: imitation learning of legged locomotion in MuJoCo, on top of mushroom-rl."""
+
+from pathlib import Path
+
+from setuptools import find_packages, setup
+
+setup(
+    name="mushroom_loco",
+    version="0.1.0",
+    description="Imitation learning of legged locomotion (Unitree A1, Go2, G1) in MuJoCo, extending mushroom-rl",
+    long_description=Path(__file__).with_name("README.md").read_text(encoding="utf-8"),
+    long_description_content_type="text/markdown",
+    python_requires=">=3.10",
+    packages=find_packages(include=["mushroom_loco", "mushroom_loco.*"]),
+    package_data={"mushroom_loco": ["robots/*/*.xml"]},
+    include_package_data=True,
+    install_requires=[
+        "mushroom-rl==1.10.1",  # 1.10.2 pins old torch and numpy exactly
+        "mujoco>=3.2,<5",
+        "torch>=2.2",
+        "numpy>=1.26",
+        "scipy>=1.11",
+        "pybullet>=3.2.6",
+        "tqdm>=4.66",
+        "experiment-launcher>=3.3",
+        "matplotlib>=3.8",
+        "osqp>=0.6.5",
+        "imageio>=2.34",
+        "imageio-ffmpeg>=0.5",
+    ],
+    extras_require={"dev": ["pytest>=8", "ruff>=0.5"]},
+)
