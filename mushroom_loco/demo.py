@@ -51,8 +51,16 @@ def rollout(env: LocoEnv, policy, n_steps: int, frame_every: int) -> tuple[Rollo
             episode_steps = 0
             obs = env.reset()
     heights = np.asarray(heights)
-    summary = RolloutSummary("", "", n_steps, falls, float(heights.min()), float(heights.mean()),
-                             float(heights[-1]), float(np.mean(tracking)))
+    summary = RolloutSummary(
+        "",
+        "",
+        n_steps,
+        falls,
+        float(heights.min()),
+        float(heights.mean()),
+        float(heights[-1]),
+        float(np.mean(tracking)),
+    )
     return summary, heights, frames
 
 
@@ -62,8 +70,9 @@ def save_summary_figure(path: Path, runs: dict[str, tuple[np.ndarray, list]], dt
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(len(runs), 4, figsize=(16, 3.2 * len(runs)),
-                             gridspec_kw={"width_ratios": [1, 1, 1, 1.6]})
+    fig, axes = plt.subplots(
+        len(runs), 4, figsize=(16, 3.2 * len(runs)), gridspec_kw={"width_ratios": [1, 1, 1, 1.6]}
+    )
     for row, (name, (heights, frames)) in zip(np.atleast_2d(axes), runs.items()):
         picks = np.linspace(0, len(frames) - 1, 3).astype(int) if frames else []
         for ax, idx in zip(row[:3], picks):
@@ -81,8 +90,12 @@ def save_summary_figure(path: Path, runs: dict[str, tuple[np.ndarray, list]], dt
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--out", type=Path, default=Path("outputs/demo"), help="folder for videos and figures")
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument(
+        "--out", type=Path, default=Path("outputs/demo"), help="folder for videos and figures"
+    )
     parser.add_argument("--seconds", type=float, default=5.0, help="simulated seconds per policy")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--no-video", action="store_true", help="skip rendering (prints the summary only)")
@@ -90,16 +103,21 @@ def main(argv: list[str] | None = None) -> int:
 
     rng = np.random.default_rng(args.seed)
     runs, summaries = {}, []
-    for policy_name, env_name in (("standing PD controller", "UnitreeA1.straight.position"),
-                                  ("random torques", "UnitreeA1.straight.torque")):
+    for policy_name, env_name in (
+        ("standing PD controller", "UnitreeA1.straight.position"),
+        ("random torques", "UnitreeA1.straight.torque"),
+    ):
         env = LocoEnv.make(env_name, seed=args.seed)
         if policy_name.startswith("standing"):
             stand = env.control.action_for_pose(env.robot.default_pose)
+
             def policy(obs, stand=stand):
                 return stand
         else:
-            def policy(obs):
-                return rng.uniform(-1.0, 1.0, size=env.info.action_space.shape)
+
+            def policy(obs, shape=env.info.action_space.shape):
+                return rng.uniform(-1.0, 1.0, size=shape)
+
         n_steps = int(round(args.seconds / env.info.dt))
         frame_every = 0 if args.no_video else 4
         summary, heights, frames = rollout(env, policy, n_steps, frame_every)
@@ -107,13 +125,19 @@ def main(argv: list[str] | None = None) -> int:
         summaries.append(summary)
         runs[policy_name] = (heights, frames)
         if frames:
-            write_video(args.out / f"{policy_name.split()[0]}.mp4", frames, fps=1.0 / (env.info.dt * frame_every))
+            write_video(
+                args.out / f"{policy_name.split()[0]}.mp4", frames, fps=1.0 / (env.info.dt * frame_every)
+            )
         env.stop()
 
-    print(f"{'policy':<24}{'env':<30}{'steps':>7}{'falls':>7}{'h_min':>8}{'h_mean':>8}{'h_end':>8}{'track':>8}")
+    print(
+        f"{'policy':<24}{'env':<30}{'steps':>7}{'falls':>7}{'h_min':>8}{'h_mean':>8}{'h_end':>8}{'track':>8}"
+    )
     for s in summaries:
-        print(f"{s.policy:<24}{s.env:<30}{s.steps:>7}{s.falls:>7}{s.base_height_min:>8.3f}"
-              f"{s.base_height_mean:>8.3f}{s.base_height_final:>8.3f}{s.mean_tracking_reward:>8.3f}")
+        print(
+            f"{s.policy:<24}{s.env:<30}{s.steps:>7}{s.falls:>7}{s.base_height_min:>8.3f}"
+            f"{s.base_height_mean:>8.3f}{s.base_height_final:>8.3f}{s.mean_tracking_reward:>8.3f}"
+        )
     args.out.mkdir(parents=True, exist_ok=True)
     with atomic_path(args.out / "summary.json") as tmp:
         tmp.write_text(json.dumps([asdict(s) for s in summaries], indent=2))

@@ -3,7 +3,8 @@ and an unknown name raises an error that lists the valid ones."""
 
 from __future__ import annotations
 
-from typing import Generic, Iterator, TypeVar
+from collections.abc import Iterator
+from typing import Generic, TypeVar
 
 T = TypeVar("T")
 

@@ -11,8 +11,24 @@ from mushroom_loco.environments.termination import FallCheck
 from mushroom_loco.environments.unitree_a1 import A1_TASKS, UnitreeA1
 
 __all__ = [
-    "A1_TASKS", "ActionError", "ControlMode", "DEFAULT_PARTS", "DatasetStates", "DefaultPose",
-    "DirectionSpeedGoal", "EIGHT_DIRECTIONS", "ENVIRONMENTS", "FallCheck", "InitialState", "LocoEnv",
-    "Observation", "PositionControl", "Reward", "TorqueControl", "UnitreeA1", "UnknownEnvironmentError",
-    "ellipse_speed", "make_control",
+    "A1_TASKS",
+    "ActionError",
+    "ControlMode",
+    "DEFAULT_PARTS",
+    "DatasetStates",
+    "DefaultPose",
+    "DirectionSpeedGoal",
+    "EIGHT_DIRECTIONS",
+    "ENVIRONMENTS",
+    "FallCheck",
+    "InitialState",
+    "LocoEnv",
+    "Observation",
+    "PositionControl",
+    "Reward",
+    "TorqueControl",
+    "UnitreeA1",
+    "UnknownEnvironmentError",
+    "ellipse_speed",
+    "make_control",
 ]

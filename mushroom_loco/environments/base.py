@@ -45,10 +45,21 @@ class LocoEnv(Environment):
         seed (int, None): seed of the env's random generator.
     """
 
-    def __init__(self, robot: RobotSpec, control: ControlMode, goal: DirectionSpeedGoal,
-                 initial_state=None, reward: Reward | None = None, fall_check: dict | None = None,
-                 observation_parts: tuple[str, ...] = DEFAULT_PARTS, timestep: float = 0.001,
-                 n_substeps: int = 10, horizon: int = 1000, gamma: float = 0.99, seed: int | None = None) -> None:
+    def __init__(
+        self,
+        robot: RobotSpec,
+        control: ControlMode,
+        goal: DirectionSpeedGoal,
+        initial_state=None,
+        reward: Reward | None = None,
+        fall_check: dict | None = None,
+        observation_parts: tuple[str, ...] = DEFAULT_PARTS,
+        timestep: float = 0.001,
+        n_substeps: int = 10,
+        horizon: int = 1000,
+        gamma: float = 0.99,
+        seed: int | None = None,
+    ) -> None:
         if n_substeps < 1 or timestep <= 0:
             raise ValueError(f"need n_substeps >= 1 and timestep > 0, got {n_substeps}, {timestep}")
         self.robot = robot
@@ -67,9 +78,11 @@ class LocoEnv(Environment):
         self.layout = StateLayout.from_model(self._model, robot)
         self.observation = Observation(self.layout, goal.dim, observation_parts)
         self.fall_check = FallCheck(self.layout, **(fall_check or {}))
-        self.initial_state = initial_state if initial_state is not None else DefaultPose(
-            robot.default_qpos, self._model.nv)
+        self.initial_state = (
+            initial_state if initial_state is not None else DefaultPose(robot.default_qpos, self._model.nv)
+        )
         self._trunk_id = self._model.body(robot.base_body).id
+        self._foot_geom_ids = np.array([self._model.geom(name).id for name in robot.foot_geoms])
         self._renderer: OffscreenRenderer | None = None
 
         self._rng = np.random.default_rng(seed)
@@ -82,13 +95,18 @@ class LocoEnv(Environment):
         if "goal" in self.observation.slices:
             obs_low[self.observation.slices["goal"]] = goal.low
             obs_high[self.observation.slices["goal"]] = goal.high
-        mdp_info = MDPInfo(Box(obs_low, obs_high), Box(-np.ones(robot.n_joints), np.ones(robot.n_joints)),
-                           gamma, horizon, dt=timestep * n_substeps)
+        mdp_info = MDPInfo(
+            Box(obs_low, obs_high),
+            Box(-np.ones(robot.n_joints), np.ones(robot.n_joints)),
+            gamma,
+            horizon,
+            dt=timestep * n_substeps,
+        )
         super().__init__(mdp_info)
 
     # mushroom-rl interface -------------------------------------------------------------------
     @classmethod
-    def make(cls, env_name: str, *args, **kwargs) -> "LocoEnv":
+    def make(cls, env_name: str, *args, **kwargs) -> LocoEnv:
         """Build a registered env from a dotted name such as ``"UnitreeA1.straight.torque"``."""
         env_cls, options = parse_env_name(env_name)
         return ENVIRONMENTS.get(env_cls).generate(*options, *args, **kwargs)
@@ -107,8 +125,11 @@ class LocoEnv(Environment):
         self._data.qpos[:] = state.qpos
         self._data.qvel[:] = state.qvel
         mujoco.mj_forward(self._model, self._data)
-        self._goal = np.asarray(state.goal, dtype=float) if state.goal is not None else \
-            self.goal_space.sample(self._rng)
+        self._goal = (
+            np.asarray(state.goal, dtype=float)
+            if state.goal is not None
+            else self.goal_space.sample(self._rng)
+        )
         self._target_velocity = self.goal_space.target_velocity(self._goal)
         self.fall_check.reset(self._data.qpos)
         return self.observation(self._data.qpos, self._data.qvel, self._goal)
@@ -130,8 +151,15 @@ class LocoEnv(Environment):
         info = {"tracking_reward": float(np.exp(-(err @ err)))}
         reward = 0.0
         if self.reward_fn.weights:
-            ctx = StepContext(qpos.copy(), qvel.copy(), action, self._goal, base_velocity.copy(),
-                              self._target_velocity, absorbing)
+            ctx = StepContext(
+                qpos.copy(),
+                qvel.copy(),
+                action,
+                self._goal,
+                base_velocity.copy(),
+                self._target_velocity,
+                absorbing,
+            )
             reward, terms = self.reward_fn(ctx)
             info.update({f"reward_{name}": value for name, value in terms.items()})
         return obs, reward, absorbing, info
@@ -151,9 +179,17 @@ class LocoEnv(Environment):
             self._renderer = None
 
     # package interface -----------------------------------------------------------------------
-    def obs_from_state(self, qpos: np.ndarray, qvel: np.ndarray, goal: np.ndarray | None = None) -> np.ndarray:
+    def obs_from_state(
+        self, qpos: np.ndarray, qvel: np.ndarray, goal: np.ndarray | None = None
+    ) -> np.ndarray:
         """Observation(s) of states (batched over leading dims): what a dataset turns into."""
         return self.observation(qpos, qvel, goal)
+
+    def foot_contacts(self) -> np.ndarray:
+        """Whether each foot geom (spec order) touches something, from the current contacts."""
+        n = self._data.ncon
+        touching = np.concatenate([self._data.contact.geom1[:n], self._data.contact.geom2[:n]])
+        return np.isin(self._foot_geom_ids, touching)
 
     @property
     def model(self) -> mujoco.MjModel:
@@ -174,7 +210,9 @@ class LocoEnv(Environment):
     def _state_from_vector(self, vector: np.ndarray) -> InitialState:
         nq, nv, ng = self.layout.nq, self.layout.nv, self.goal_space.dim
         if vector.shape not in ((nq + nv,), (nq + nv + ng,)):
-            raise ValueError(f"a reset state vector must be [qpos, qvel] ({nq + nv}) or [qpos, qvel, goal] "
-                             f"({nq + nv + ng}), got shape {vector.shape}")
-        goal = vector[nq + nv:] if vector.shape[0] > nq + nv else None
-        return InitialState(vector[:nq].copy(), vector[nq:nq + nv].copy(), goal)
+            raise ValueError(
+                f"a reset state vector must be [qpos, qvel] ({nq + nv}) or [qpos, qvel, goal] "
+                f"({nq + nv + ng}), got shape {vector.shape}"
+            )
+        goal = vector[nq + nv :] if vector.shape[0] > nq + nv else None
+        return InitialState(vector[:nq].copy(), vector[nq : nq + nv].copy(), goal)

@@ -23,7 +23,8 @@ class ControlMode:
         missing = [j for j in robot.joint_names if j not in by_joint]
         if missing or len(by_joint) != robot.n_joints:
             raise ValueError(
-                f"MJCF of {robot.name!r} must have one actuator per joint in {robot.joint_names}; missing {missing}"
+                f"MJCF of {robot.name!r} must have one actuator per joint in {robot.joint_names}; "
+                f"missing {missing}"
             )
         for i, joint in enumerate(robot.joint_names):
             self._set_actuator(by_joint[joint], robot, i)

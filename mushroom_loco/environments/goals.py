@@ -12,8 +12,9 @@ import numpy as np
 EIGHT_DIRECTIONS = tuple(float(k * np.pi / 4.0) for k in range(8))
 
 
-def ellipse_speed(direction: float, max_forward: float = 0.6, max_sideways: float = 0.4,
-                  fraction: float = 0.85) -> float:
+def ellipse_speed(
+    direction: float, max_forward: float = 0.6, max_sideways: float = 0.4, fraction: float = 0.85
+) -> float:
     """Speed along ``direction`` (rad, robot frame at yaw 0) on ``fraction`` of the speed ellipse."""
     c, s = np.cos(direction), np.sin(direction)
     return float(fraction / np.sqrt((c / max_forward) ** 2 + (s / max_sideways) ** 2))
@@ -25,8 +26,12 @@ class DirectionSpeedGoal:
     names = ("cos_direction", "sin_direction", "speed")
     dim = 3
 
-    def __init__(self, directions: tuple[float, ...] = (0.0,), speeds: tuple[float, ...] | None = None,
-                 max_speed: float = 0.6) -> None:
+    def __init__(
+        self,
+        directions: tuple[float, ...] = (0.0,),
+        speeds: tuple[float, ...] | None = None,
+        max_speed: float = 0.6,
+    ) -> None:
         if len(directions) == 0:
             raise ValueError("DirectionSpeedGoal needs at least one direction")
         speeds = tuple(ellipse_speed(d) for d in directions) if speeds is None else tuple(speeds)

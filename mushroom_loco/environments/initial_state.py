@@ -12,8 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mushroom_loco.datasets.quaternion import quat_multiply, yaw_quaternion
 from mushroom_loco.environments.goals import DirectionSpeedGoal
-from mushroom_loco.environments.state import StateLayout, quat_mul, yaw_quat
+from mushroom_loco.environments.state import StateLayout
 
 
 @dataclass
@@ -30,7 +31,7 @@ def rotate_state_yaw(state: InitialState, layout: StateLayout, angle: float) -> 
     rot = np.array([[c, -s], [s, c]])
     qpos, qvel = state.qpos.copy(), state.qvel.copy()
     qpos[layout.base_pos[:2]] = rot @ qpos[layout.base_pos[:2]]
-    qpos[layout.base_quat] = quat_mul(yaw_quat(angle), qpos[layout.base_quat])
+    qpos[layout.base_quat] = quat_multiply(yaw_quaternion(angle), qpos[layout.base_quat])
     qvel[layout.base_lin_vel[:2]] = rot @ qvel[layout.base_lin_vel[:2]]
     goal = None if state.goal is None else DirectionSpeedGoal.rotate(state.goal, angle)
     return InitialState(qpos, qvel, goal)

@@ -14,7 +14,7 @@ does not depend on where the robot is):
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

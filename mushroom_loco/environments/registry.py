@@ -14,7 +14,9 @@ ENVIRONMENTS: Registry = Registry("environment", error=UnknownEnvironmentError)
 
 def parse_env_name(name: str) -> tuple[str, list[str]]:
     if not isinstance(name, str) or not name:
-        raise UnknownEnvironmentError(f"an environment name is a string like 'UnitreeA1.straight.torque', got {name!r}")
+        raise UnknownEnvironmentError(
+            f"an environment name is a string like 'UnitreeA1.straight.torque', got {name!r}"
+        )
     env_cls, *options = name.split(".")
     return env_cls, options
 

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Iterable
 
 import mujoco
 import numpy as np
@@ -16,7 +16,9 @@ ARROW_RGBA = np.array([0.95, 0.45, 0.05, 1.0], dtype=np.float32)
 class OffscreenRenderer:
     """Renders one model from a named camera and can draw an arrow (e.g. the goal direction)."""
 
-    def __init__(self, model: mujoco.MjModel, width: int = 640, height: int = 360, camera: str | int = -1) -> None:
+    def __init__(
+        self, model: mujoco.MjModel, width: int = 640, height: int = 360, camera: str | int = -1
+    ) -> None:
         self._renderer = mujoco.Renderer(model, height=height, width=width)
         self._camera = camera
 
@@ -32,10 +34,16 @@ class OffscreenRenderer:
         if scene.ngeom >= scene.maxgeom:
             return
         geom = scene.geoms[scene.ngeom]
-        mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.eye(3).ravel(),
-                            ARROW_RGBA)
-        mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_ARROW, width, np.asarray(start, dtype=float),
-                             np.asarray(end, dtype=float))
+        mujoco.mjv_initGeom(
+            geom, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.eye(3).ravel(), ARROW_RGBA
+        )
+        mujoco.mjv_connector(
+            geom,
+            mujoco.mjtGeom.mjGEOM_ARROW,
+            width,
+            np.asarray(start, dtype=float),
+            np.asarray(end, dtype=float),
+        )
         scene.ngeom += 1
 
     def close(self) -> None:

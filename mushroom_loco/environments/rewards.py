@@ -6,8 +6,8 @@ no term at all. Terms exist for RL baselines and for mixing a task reward into i
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 

@@ -26,12 +26,14 @@ class StateLayout:
     nv: int
 
     @classmethod
-    def from_model(cls, model: mujoco.MjModel, robot: RobotSpec) -> "StateLayout":
+    def from_model(cls, model: mujoco.MjModel, robot: RobotSpec) -> StateLayout:
         base = model.body(robot.base_body)
         free = model.jnt_type == mujoco.mjtJoint.mjJNT_FREE
         free_ids = [j for j in range(model.njnt) if free[j] and model.jnt_bodyid[j] == base.id]
         if len(free_ids) != 1:
-            raise ValueError(f"model of {robot.name!r}: body {robot.base_body!r} needs exactly one free joint")
+            raise ValueError(
+                f"model of {robot.name!r}: body {robot.base_body!r} needs exactly one free joint"
+            )
         qadr, vadr = model.jnt_qposadr[free_ids[0]], model.jnt_dofadr[free_ids[0]]
         joints = [model.joint(name) for name in robot.joint_names]
         return cls(
@@ -76,15 +78,3 @@ def as_index(indices: np.ndarray) -> slice | np.ndarray:
     if len(indices) and np.array_equal(indices, np.arange(indices[0], indices[0] + len(indices))):
         return slice(int(indices[0]), int(indices[0]) + len(indices))
     return indices
-
-
-def yaw_quat(angle: float) -> np.ndarray:
-    """Quaternion of a rotation by ``angle`` about world z."""
-    return np.array([np.cos(angle / 2.0), 0.0, 0.0, np.sin(angle / 2.0)])
-
-
-def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product a ⊗ b of single quaternions (w, x, y, z)."""
-    out = np.empty(4)
-    mujoco.mju_mulQuat(out, np.asarray(a, dtype=float), np.asarray(b, dtype=float))
-    return out

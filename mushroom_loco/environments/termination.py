@@ -12,8 +12,13 @@ class FallCheck:
     height at reset. Thesis defaults (seed 002, 4.3): 16°, 11°, 0.24 m, set from the expert
     data's extremes plus a margin."""
 
-    def __init__(self, layout: StateLayout, max_roll: float = 0.2793, max_pitch: float = 0.192,
-                 max_height_drop: float = 0.24) -> None:
+    def __init__(
+        self,
+        layout: StateLayout,
+        max_roll: float = 0.2793,
+        max_pitch: float = 0.192,
+        max_height_drop: float = 0.24,
+    ) -> None:
         self._quat = as_index(layout.base_quat)
         self._z = int(layout.base_pos[2])
         self.max_roll = max_roll

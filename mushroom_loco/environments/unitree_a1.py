@@ -46,13 +46,21 @@ class UnitreeA1(LocoEnv):
         **kwargs: passed to ``LocoEnv`` (horizon, gamma, seed, n_substeps, timestep, ...).
     """
 
-    def __init__(self, task: str = "straight", control: str = "torque", dataset=None,
-                 init_fraction: float = 0.45, reward: dict[str, float] | None = None, **kwargs) -> None:
+    def __init__(
+        self,
+        task: str = "straight",
+        control: str = "torque",
+        dataset=None,
+        init_fraction: float = 0.45,
+        reward: dict[str, float] | None = None,
+        **kwargs,
+    ) -> None:
         robot = get_robot("a1")
         walk = A1_TASKS.get(task)
         if control not in CONTROL_MODES:
             raise UnknownEnvironmentError(
-                f"unknown control mode {control!r} for UnitreeA1; expected one of: {', '.join(sorted(CONTROL_MODES))}"
+                f"unknown control mode {control!r} for UnitreeA1; "
+                f"expected one of: {', '.join(sorted(CONTROL_MODES))}"
             )
         if dataset is not None:
             if dataset.robot != robot.name:
@@ -71,7 +79,10 @@ class UnitreeA1(LocoEnv):
         )
 
     @classmethod
-    def generate(cls, task: str = "straight", control: str = "torque", *args, **kwargs) -> "UnitreeA1":
+    def generate(cls, task: str = "straight", control: str = "torque", *args, **kwargs) -> UnitreeA1:
         if args:
-            raise UnknownEnvironmentError(f"UnitreeA1 names are 'UnitreeA1.<task>.<control>', got extra parts {args}")
+            raise UnknownEnvironmentError(
+                f"expected a name 'UnitreeA1.<task>.<control>' (tasks: {', '.join(A1_TASKS.names())}; "
+                f"controls: {', '.join(sorted(CONTROL_MODES))}), got extra parts {args}"
+            )
         return cls(task, control, **kwargs)

@@ -1,0 +1,213 @@
+"""UnitreeA1 / LocoEnv: mushroom-rl contract, absorbing check, seeding, bad input, rendering."""
+
+import numpy as np
+import pytest
+import torch
+import torch.nn as nn
+import torch.nn.functional as F
+from mushroom_rl.algorithms.actor_critic import PPO
+from mushroom_rl.core import Core, Environment
+from mushroom_rl.policy import GaussianTorchPolicy
+
+from mushroom_loco.datasets.quaternion import quat_multiply
+from mushroom_loco.environments import (
+    A1_TASKS,
+    EIGHT_DIRECTIONS,
+    ActionError,
+    InitialState,
+    LocoEnv,
+    UnitreeA1,
+    UnknownEnvironmentError,
+)
+from mushroom_loco.environments.rendering import write_video
+from mushroom_loco.environments.state import quat_to_rpy
+
+
+class MLP(nn.Module):
+    def __init__(self, input_shape, output_shape, n_features=32, **kwargs):
+        super().__init__()
+        self.net = nn.Sequential(
+            nn.Linear(input_shape[0], n_features), nn.Tanh(), nn.Linear(n_features, output_shape[0])
+        )
+
+    def forward(self, state, **kwargs):
+        return self.net(state.float())
+
+
+def make_ppo(mdp_info):
+    obs_shape, act_shape = mdp_info.observation_space.shape, mdp_info.action_space.shape
+    policy = GaussianTorchPolicy(MLP, obs_shape, act_shape, std_0=0.5, n_features=32)
+    critic_params = dict(
+        network=MLP,
+        optimizer={"class": torch.optim.Adam, "params": {"lr": 3e-4}},
+        loss=F.mse_loss,
+        n_features=32,
+        batch_size=64,
+        input_shape=obs_shape,
+        output_shape=(1,),
+    )
+    return PPO(
+        mdp_info,
+        policy,
+        actor_optimizer={"class": torch.optim.Adam, "params": {"lr": 3e-4}},
+        critic_params=critic_params,
+        n_epochs_policy=2,
+        batch_size=64,
+        eps_ppo=0.2,
+        lam=0.95,
+    )
+
+
+def test_mdp_info_matches_thesis_and_observation():
+    env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    obs = env.reset()
+    assert obs.shape == env.info.observation_space.shape == (37,)
+    assert env.info.action_space.shape == (12,)
+    np.testing.assert_array_equal(env.info.action_space.low, -1.0)
+    np.testing.assert_array_equal(env.info.action_space.high, 1.0)
+    assert env.info.horizon == 1000 and env.info.gamma == 0.99
+    assert env.info.dt == pytest.approx(0.01)
+    assert env.model.opt.timestep == pytest.approx(0.001)
+    next_obs, reward, absorbing, info = env.step(np.zeros(12))
+    assert next_obs.shape == (37,) and isinstance(absorbing, bool)
+    np.testing.assert_allclose(obs[env.observation.slices["goal"]], [1.0, 0.0, 0.51], atol=1e-9)
+    # the thesis metric r = exp(-||v* - v||^2), recomputed from the state
+    v = env.data.qvel[:2]
+    assert info["tracking_reward"] == pytest.approx(np.exp(-np.sum((np.array([0.51, 0.0]) - v) ** 2)))
+
+
+def test_stock_core_and_ppo_learn_2000_steps():
+    torch.manual_seed(0)
+    env = LocoEnv.make("UnitreeA1.straight.torque", seed=0, reward={"velocity_tracking": 1.0})
+    agent = make_ppo(env.info)
+    core = Core(agent, env)
+    core.learn(n_steps=2000, n_steps_per_fit=1000, quiet=True)
+    dataset = core.evaluate(n_steps=50, quiet=True)
+    assert len(dataset) == 50
+    assert all(np.isfinite(sample[0]).all() for sample in dataset)
+
+
+def test_mushroom_environment_make_works_too():
+    env = Environment.make("UnitreeA1.8dir.position")
+    assert isinstance(env, UnitreeA1) and env.task == "8dir"
+
+
+def tipped_state(env, roll_deg):
+    qpos = env.robot.default_qpos.copy()
+    angle = np.deg2rad(roll_deg)
+    qpos[3:7] = quat_multiply(np.array([np.cos(angle / 2), np.sin(angle / 2), 0.0, 0.0]), qpos[3:7])
+    return InitialState(qpos, np.zeros(env.model.nv))
+
+
+def test_tipping_30_degrees_is_absorbing():
+    env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    env.reset(tipped_state(env, 30.0))
+    _, _, absorbing, _ = env.step(np.zeros(12))
+    assert absorbing
+    env.reset(tipped_state(env, 5.0))
+    _, _, absorbing, _ = env.step(np.zeros(12))
+    assert not absorbing
+
+
+def test_height_drop_is_absorbing():
+    env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    env.reset()
+    qpos = env.data.qpos.copy()
+    qpos[2] -= 0.25
+    assert env.fall_check(qpos)
+    qpos[2] += 0.02
+    assert not env.fall_check(qpos)
+
+
+def rollout(seed, task="8dir_any_yaw", n=60):
+    env = LocoEnv.make(f"UnitreeA1.{task}.torque", seed=seed)
+    rng = np.random.default_rng(seed)
+    obs = [env.reset()]
+    for _ in range(n):
+        o, _, absorbing, _ = env.step(rng.uniform(-0.3, 0.3, 12))
+        obs.append(o)
+        if absorbing:
+            obs.append(env.reset())
+    return np.array(obs)
+
+
+def test_same_seed_same_rollout_other_seed_differs():
+    a, b, c = rollout(3), rollout(3), rollout(4)
+    np.testing.assert_array_equal(a, b)
+    assert a.shape != c.shape or not np.array_equal(a, c)
+
+
+def test_tasks_draw_their_goals_and_yaws():
+    straight = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    anyyaw = LocoEnv.make("UnitreeA1.8dir_any_yaw.torque", seed=0)
+    eight = LocoEnv.make("UnitreeA1.8dir.torque", seed=0)
+    directions, yaws = set(), []
+    for _ in range(40):
+        straight.reset()
+        np.testing.assert_allclose(straight.goal, [1.0, 0.0, 0.51])
+        eight.reset()
+        assert quat_to_rpy(eight.data.qpos[3:7])[2] == pytest.approx(0.0)
+        obs = anyyaw.reset()
+        goal = anyyaw.goal
+        directions.add(round(float(np.arctan2(goal[1], goal[0])) % (2 * np.pi), 6))
+        yaws.append(obs[anyyaw.observation.slices["base_rpy"]][2])
+    expected = {round(d % (2 * np.pi), 6) for d in EIGHT_DIRECTIONS}
+    assert directions <= expected and len(directions) >= 6
+    assert np.std(yaws) > 1.0  # uniform yaw in (-pi, pi] has std 1.81
+    assert sorted(A1_TASKS.names()) == ["8dir", "8dir_any_yaw", "straight"]
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "UnitreeA1.jump.torque",
+        "UnitreeA1.straight.velocity",
+        "UnitreeB2.straight.torque",
+        "UnitreeA1.straight.torque.extra",
+    ],
+)
+def test_unknown_names_raise_with_valid_choices(name):
+    with pytest.raises(UnknownEnvironmentError) as err:
+        LocoEnv.make(name)
+    assert "expected" in str(err.value)
+
+
+def test_bad_actions_raise_clear_errors():
+    env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    env.reset()
+    with pytest.raises(ActionError, match=r"shape \(12,\)"):
+        env.step(np.zeros(11))
+    with pytest.raises(ActionError, match="NaN"):
+        env.step(np.full(12, np.nan))
+    with pytest.raises(ValueError, match="reset state"):
+        env.reset(np.zeros(5))
+
+
+def test_reset_from_state_vector_and_obs_from_state_match_step():
+    env = LocoEnv.make("UnitreeA1.8dir.torque", seed=0)
+    env.reset()
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        obs, *_ = env.step(rng.uniform(-0.2, 0.2, 12))
+    np.testing.assert_array_equal(env.obs_from_state(env.data.qpos, env.data.qvel, env.goal), obs)
+    vector = np.concatenate([env.data.qpos, env.data.qvel, env.goal])
+    np.testing.assert_allclose(env.reset(vector), obs)
+    # batched observations equal per-row observations
+    qpos = np.stack([env.data.qpos] * 3)
+    qvel = np.stack([env.data.qvel] * 3)
+    np.testing.assert_allclose(env.obs_from_state(qpos, qvel, env.goal), np.stack([obs] * 3))
+
+
+def test_render_and_mp4(tmp_path):
+    env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    env.reset()
+    frames = []
+    for _ in range(6):
+        env.step(np.zeros(12))
+        frames.append(env.render(width=160, height=96))
+    env.stop()
+    assert frames[0].shape == (96, 160, 3) and frames[0].dtype == np.uint8
+    assert frames[0].std() > 5  # not a blank image
+    path = write_video(tmp_path / "clip.mp4", frames, fps=25)
+    assert path.stat().st_size > 1000
+    assert not list(tmp_path.glob(".*tmp*"))
