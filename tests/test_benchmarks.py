@@ -1,0 +1,22 @@
+"""Smoke run of the env-step benchmark: it runs and reports consistent numbers (no timing asserted)."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+
+
+def load_benchmark(name):
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_env_step_benchmark_smoke():
+    row = load_benchmark("env_step").bench("UnitreeA1.straight.position", n_steps=50, repeats=1)
+    assert row["control_steps"] == 50
+    assert row["env_steps_per_s"] > 0 and row["floor_steps_per_s"] > 0
+    expected = (row["env_us_per_step"] - row["floor_us_per_step"]) / row["floor_us_per_step"]
+    assert np.isclose(row["python_overhead_fraction"], expected)
