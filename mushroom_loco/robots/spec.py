@@ -39,6 +39,9 @@ class RobotSpec:
         foot_bodies: names of the bodies that carry the foot geoms, in leg order.
         foot_geoms: names of the foot collision geoms, in leg order.
         mass: total mass in kg.
+        hand_bodies: bodies of the hands (humanoids), in left/right order; empty for quadrupeds.
+        force_sites: sites where external perturbation forces are applied (e.g. wrists, hands).
+        armature: reflected rotor inertia per joint (kg·m²) where the gains derive from it.
     """
 
     name: str
@@ -57,6 +60,9 @@ class RobotSpec:
     foot_bodies: tuple[str, ...]
     foot_geoms: tuple[str, ...]
     mass: float
+    hand_bodies: tuple[str, ...] = ()
+    force_sites: tuple[str, ...] = ()
+    armature: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         n = len(self.joint_names)
@@ -69,6 +75,8 @@ class RobotSpec:
             "kd": self.kd,
             "position_force_limits": self.position_force_limits,
         }
+        if self.armature:
+            per_joint["armature"] = self.armature
         for field, values in per_joint.items():
             if len(values) != n:
                 raise ValueError(
