@@ -14,6 +14,7 @@ from mushroom_rl.utils.spaces import Box
 from mushroom_loco.environments.control import ControlMode
 from mushroom_loco.environments.goals import DirectionSpeedGoal
 from mushroom_loco.environments.initial_state import DefaultPose, InitialState
+from mushroom_loco.environments.model import build_model
 from mushroom_loco.environments.observation import DEFAULT_PARTS, Observation
 from mushroom_loco.environments.registry import ENVIRONMENTS, parse_env_name
 from mushroom_loco.environments.rendering import OffscreenRenderer
@@ -67,11 +68,7 @@ class LocoEnv(Environment):
         self.goal_space = goal
         self.reward_fn = reward if reward is not None else Reward()
 
-        spec = mujoco.MjSpec.from_file(str(robot.mjcf_path))
-        spec.option.timestep = timestep
-        control.configure(spec, robot)
-        self._model = spec.compile()
-        control.check_order(self._model, robot)
+        self._model = build_model(robot, control, timestep)
         self._data = mujoco.MjData(self._model)
         self._n_substeps = n_substeps
 
