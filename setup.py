@@ -7,7 +7,7 @@ from setuptools import find_packages, setup
 setup(
     name="mushroom_loco",
     version="0.1.0",
-    description="Imitation learning of legged locomotion (Unitree A1, Go2, G1) in MuJoCo, extending mushroom-rl",
+    description="Imitation learning of legged locomotion (Unitree A1, Go2, G1) in MuJoCo on mushroom-rl",
     long_description=Path(__file__).with_name("README.md").read_text(encoding="utf-8"),
     long_description_content_type="text/markdown",
     python_requires=">=3.10",

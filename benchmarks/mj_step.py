@@ -1,5 +1,5 @@
 """mj_step cost of every registered robot, in one run, standing under PD at its default pose
-(spec gains plus the static stance feed-forward), and the settled standing base height.
+(spec gains, static stance feed-forward, LQR balance on the targets), and the settled base height.
 
     python benchmarks/mj_step.py [--seconds 4] [--repeats 5] [--json out.json]
 """
@@ -17,31 +17,29 @@ import numpy as np
 from mushroom_loco.environments.control import PositionControl
 from mushroom_loco.environments.model import build_model
 from mushroom_loco.robots import available_robots, get_robot
-from mushroom_loco.robots.spec import RobotSpec
-from mushroom_loco.robots.statics import stance_torques
-
-
-def standing_model(robot: RobotSpec) -> tuple[mujoco.MjModel, mujoco.MjData]:
-    model = build_model(robot, PositionControl(robot))
-    data = mujoco.MjData(model)
-    data.qpos[:] = robot.default_qpos
-    dofs = [int(model.joint(name).dofadr[0]) for name in robot.joint_names]
-    data.qfrc_applied[dofs] = stance_torques(model, data, robot)
-    data.ctrl[:] = robot.default_pose
-    return model, data
+from mushroom_loco.robots.statics import StandingController
 
 
 def bench(robot_name: str, seconds: float, repeats: int) -> dict:
+    """Stand with the standing controller (updated every 10 ms) and time mj_step alone. Bipeds get
+    the LQR balance feedback (PD alone tips them over); quadrupeds stand on PD + feed-forward."""
     robot = get_robot(robot_name)
-    model, data = standing_model(robot)
-    n = int(seconds / model.opt.timestep)
-    mujoco.mj_step(model, data, nstep=n)  # settle (and warm up)
-    height = float(data.qpos[2])
+    model = build_model(robot, PositionControl(robot))
+    data = mujoco.MjData(model)
+    substeps = max(1, round(0.01 / model.opt.timestep))
+    controller = StandingController(model, data, robot, balance=len(robot.feet) < 3, substeps=substeps)
+    n_control = int(seconds / (substeps * model.opt.timestep))
     times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        mujoco.mj_step(model, data, nstep=n)
-        times.append((time.perf_counter() - t0) / n)
+    for _ in range(repeats + 1):  # the first round settles and warms up
+        elapsed = 0.0
+        for _ in range(n_control):
+            controller(model, data)
+            t0 = time.perf_counter()
+            mujoco.mj_step(model, data, nstep=substeps)
+            elapsed += time.perf_counter() - t0
+        times.append(elapsed / (n_control * substeps))
+    times = times[1:]
+    height = float(data.qpos[2])
     return {
         "robot": robot_name,
         "timestep": model.opt.timestep,
@@ -56,7 +54,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--seconds", type=float, default=4.0, help="simulated seconds per repeat")
+    parser.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per repeat")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--json", type=str, default=None)
     args = parser.parse_args()

@@ -2,11 +2,12 @@
 
 from mushroom_loco.registry import Registry
 from mushroom_loco.robots.a1 import A1
+from mushroom_loco.robots.g1 import G1
 from mushroom_loco.robots.go2 import GO2
 from mushroom_loco.robots.spec import RobotSpec, UnknownRobotError
 
 ROBOTS: Registry[RobotSpec] = Registry("robot", error=UnknownRobotError)
-for _spec in (A1, GO2):
+for _spec in (A1, GO2, G1):
     ROBOTS.register(_spec.name, _spec)
 
 

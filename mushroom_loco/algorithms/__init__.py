@@ -1,0 +1,30 @@
+"""Imitation algorithms as mushroom-rl agents."""
+
+from mushroom_loco.algorithms.adversarial import (
+    AdversarialRewardModel,
+    DiscriminatorConfig,
+    TransitionFeatures,
+)
+from mushroom_loco.algorithms.checkpoint import CheckpointError
+from mushroom_loco.algorithms.demonstrations import DemonstrationError, Demonstrations
+from mushroom_loco.algorithms.discriminators import Discriminator, VariationalDiscriminator
+from mushroom_loco.algorithms.gail import GAIL, AdversarialImitation, GAILfO
+from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig
+from mushroom_loco.algorithms.vail import VAIL, VAILfO
+
+__all__ = [
+    "GAIL",
+    "VAIL",
+    "AdversarialImitation",
+    "AdversarialRewardModel",
+    "CheckpointError",
+    "DemonstrationError",
+    "Demonstrations",
+    "Discriminator",
+    "DiscriminatorConfig",
+    "GAILfO",
+    "PolicyOptimizerConfig",
+    "TransitionFeatures",
+    "VAILfO",
+    "VariationalDiscriminator",
+]

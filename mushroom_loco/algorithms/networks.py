@@ -1,0 +1,44 @@
+"""Multilayer perceptrons with the constructor mushroom-rl's ``TorchApproximator`` expects."""
+
+from __future__ import annotations
+
+import torch
+import torch.nn as nn
+
+ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}
+
+
+def mlp(n_input: int, n_output: int, hidden: tuple[int, ...], activation: str = "tanh") -> nn.Sequential:
+    """Linear → activation blocks, then a linear output layer (no output activation)."""
+    if activation not in ACTIVATIONS:
+        raise ValueError(f"unknown activation {activation!r}; expected one of {sorted(ACTIVATIONS)}")
+    layers: list[nn.Module] = []
+    sizes = (n_input, *hidden)
+    for n_in, n_out in zip(sizes[:-1], sizes[1:]):
+        layers += [nn.Linear(n_in, n_out), ACTIVATIONS[activation]()]
+    layers.append(nn.Linear(sizes[-1], n_output))
+    return nn.Sequential(*layers)
+
+
+class MLPNetwork(nn.Module):
+    """``network(input_shape, output_shape, hidden=..., activation=...)`` for mushroom-rl regressors.
+
+    The output layer starts small so a Gaussian policy's initial mean is near zero.
+    """
+
+    def __init__(
+        self,
+        input_shape: tuple[int, ...],
+        output_shape: tuple[int, ...],
+        hidden: tuple[int, ...] = (512, 256),
+        activation: str = "tanh",
+        output_gain: float = 0.01,
+        **kwargs,
+    ) -> None:
+        super().__init__()
+        self.net = mlp(input_shape[-1], output_shape[0], tuple(hidden), activation)
+        nn.init.orthogonal_(self.net[-1].weight, gain=output_gain)
+        nn.init.zeros_(self.net[-1].bias)
+
+    def forward(self, state: torch.Tensor, *args, **kwargs) -> torch.Tensor:
+        return self.net(state.float())

@@ -1,0 +1,143 @@
+"""The policy optimizers the imitation agents run on: mushroom-rl's TRPO and PPO, built from
+typed hyper-parameters, with state that saves and loads under ``torch.load(weights_only=True)``.
+
+mushroom-rl 1.10.1 pickles whole optimizers in ``Agent.save``, which torch ≥ 2.6 refuses to
+load; here only state dicts and tensors are stored, and the agent is rebuilt from its config.
+Defaults follow the thesis (seed 002): TRPO, max KL 5e-3, 25 CG steps, entropy 1e-3,
+networks [512, 256], critic lr 1e-4, GAE λ 0.95.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from mushroom_rl.algorithms.actor_critic import PPO, TRPO
+from mushroom_rl.core import Agent, MDPInfo
+from mushroom_rl.policy import GaussianTorchPolicy
+
+from mushroom_loco.algorithms.networks import MLPNetwork
+
+POLICY_OPTIMIZERS = ("trpo", "ppo")
+
+
+@dataclass(frozen=True)
+class PolicyOptimizerConfig:
+    """Hyper-parameters of the policy optimizer.
+
+    kind: "trpo" or "ppo"; actor_hidden / critic_hidden: layer sizes; activation: of hidden
+    layers; std_0: initial policy standard deviation; lam: GAE λ; critic_lr, critic_batch_size,
+    critic_epochs: critic regression per fit; ent_coeff: entropy bonus. TRPO: max_kl, n_epochs_cg,
+    n_epochs_line_search, cg_damping. PPO: actor_lr, ppo_epochs, ppo_batch_size, eps_ppo.
+    """
+
+    kind: str = "trpo"
+    actor_hidden: tuple[int, ...] = (512, 256)
+    critic_hidden: tuple[int, ...] = (512, 256)
+    activation: str = "tanh"
+    std_0: float = 1.0
+    lam: float = 0.95
+    critic_lr: float = 1e-4
+    critic_batch_size: int = 64
+    critic_epochs: int = 10
+    ent_coeff: float = 1e-3
+    max_kl: float = 5e-3
+    n_epochs_cg: int = 25
+    n_epochs_line_search: int = 10
+    cg_damping: float = 1e-2
+    actor_lr: float = 3e-4
+    ppo_epochs: int = 10
+    ppo_batch_size: int = 64
+    eps_ppo: float = 0.2
+
+    def __post_init__(self) -> None:
+        if self.kind not in POLICY_OPTIMIZERS:
+            raise ValueError(f"unknown policy optimizer {self.kind!r}; expected one of {POLICY_OPTIMIZERS}")
+        object.__setattr__(self, "actor_hidden", tuple(int(h) for h in self.actor_hidden))
+        object.__setattr__(self, "critic_hidden", tuple(int(h) for h in self.critic_hidden))
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def build_policy_optimizer(mdp_info: MDPInfo, config: PolicyOptimizerConfig) -> Agent:
+    """A fresh mushroom-rl TRPO or PPO agent with MLP actor and critic."""
+    obs_shape = mdp_info.observation_space.shape
+    act_shape = mdp_info.action_space.shape
+    policy = GaussianTorchPolicy(
+        MLPNetwork,
+        obs_shape,
+        act_shape,
+        std_0=config.std_0,
+        hidden=config.actor_hidden,
+        activation=config.activation,
+    )
+    critic_params = dict(
+        network=MLPNetwork,
+        input_shape=obs_shape,
+        output_shape=(1,),
+        hidden=config.critic_hidden,
+        activation=config.activation,
+        output_gain=1.0,
+        loss=F.mse_loss,
+        batch_size=config.critic_batch_size,
+        optimizer={"class": torch.optim.Adam, "params": {"lr": config.critic_lr}},
+    )
+    critic_fit = {"n_epochs": config.critic_epochs}
+    if config.kind == "trpo":
+        return TRPO(
+            mdp_info,
+            policy,
+            critic_params,
+            ent_coeff=config.ent_coeff,
+            max_kl=config.max_kl,
+            lam=config.lam,
+            n_epochs_line_search=config.n_epochs_line_search,
+            n_epochs_cg=config.n_epochs_cg,
+            cg_damping=config.cg_damping,
+            critic_fit_params=critic_fit,
+        )
+    return PPO(
+        mdp_info,
+        policy,
+        actor_optimizer={"class": torch.optim.Adam, "params": {"lr": config.actor_lr}},
+        critic_params=critic_params,
+        n_epochs_policy=config.ppo_epochs,
+        batch_size=config.ppo_batch_size,
+        eps_ppo=config.eps_ppo,
+        lam=config.lam,
+        ent_coeff=config.ent_coeff,
+        critic_fit_params=critic_fit,
+    )
+
+
+def policy_optimizer_state(agent: Agent) -> dict:
+    """Networks and optimizer states as tensors/primitives (loads with weights_only=True)."""
+    state = {
+        "actor": agent.policy._mu.model.network.state_dict(),
+        "log_sigma": agent.policy._log_sigma.detach().clone(),
+        "critic": agent._V.model.network.state_dict(),
+        "critic_optimizer": agent._V.model._optimizer.state_dict(),
+        "iteration": int(agent._iter),
+    }
+    if isinstance(agent, PPO):
+        state["actor_optimizer"] = agent._optimizer.state_dict()
+    return state
+
+
+def load_policy_optimizer_state(agent: Agent, state: dict) -> None:
+    agent.policy._mu.model.network.load_state_dict(state["actor"])
+    agent.policy._log_sigma.data.copy_(state["log_sigma"])
+    agent._V.model.network.load_state_dict(state["critic"])
+    agent._V.model._optimizer.load_state_dict(state["critic_optimizer"])
+    agent._iter = int(state["iteration"])
+    if isinstance(agent, PPO):
+        agent._optimizer.load_state_dict(state["actor_optimizer"])
+
+
+def mean_action(agent: Agent, obs: np.ndarray) -> np.ndarray:
+    """The policy's mean action (deterministic evaluation), batched or single."""
+    with torch.no_grad():
+        return np.asarray(agent.policy._mu(np.asarray(obs, dtype=np.float32)))
