@@ -149,9 +149,10 @@ class AdversarialRewardModel:
                 self.optimizer.zero_grad()
                 loss.backward()
                 self.optimizer.step()
-                self.discriminator.dual_update(float(kl.mean()))
+                kl_mean = float(kl.detach().mean())
+                self.discriminator.dual_update(kl_mean)
                 losses.append(float(loss.detach()))
-                kls.append(float(kl.mean()))
+                kls.append(kl_mean)
         return {
             "disc_loss": float(np.mean(losses)),
             "disc_kl": float(np.mean(kls)),
