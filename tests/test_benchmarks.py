@@ -20,3 +20,10 @@ def test_env_step_benchmark_smoke():
     assert row["env_steps_per_s"] > 0 and row["floor_steps_per_s"] > 0
     expected = (row["env_us_per_step"] - row["floor_us_per_step"]) / row["floor_us_per_step"]
     assert np.isclose(row["python_overhead_fraction"], expected)
+
+
+def test_rollout_benchmark_smoke():
+    bench = load_benchmark("rollout")
+    assert bench.vector_steps_per_s(n_envs=4, n_steps=40) > 0
+    assert bench.floor_steps_per_s(n_envs=4, n_control_steps=5, n_threads=2) > 0
+    assert bench.core_steps_per_s(n_steps=20) > 0

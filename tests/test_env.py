@@ -113,10 +113,24 @@ def test_height_drop_is_absorbing():
     env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
     env.reset()
     qpos = env.data.qpos.copy()
+    start = qpos[2]
     qpos[2] -= 0.25
-    assert env.fall_check(qpos)
+    assert env.fall_check(qpos, start)
     qpos[2] += 0.02
-    assert not env.fall_check(qpos)
+    assert not env.fall_check(qpos, start)
+
+
+def test_batched_fall_check_agrees_with_single():
+    env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    rng = np.random.default_rng(0)
+    qpos = np.tile(env.robot.default_qpos, (200, 1))
+    qpos[:, 2] += rng.uniform(-0.3, 0.05, 200)
+    quat = rng.normal(size=(200, 4)) * [1.0, 0.15, 0.15, 1.0]
+    qpos[:, 3:7] = quat / np.linalg.norm(quat, axis=1, keepdims=True)
+    batched = env.fall_check(qpos, 0.27)
+    single = [env.fall_check(q, 0.27) for q in qpos]
+    np.testing.assert_array_equal(batched, single)
+    assert 20 < batched.sum() < 180  # both outcomes occur
 
 
 def rollout(seed, task="8dir_any_yaw", n=60):

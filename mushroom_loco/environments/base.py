@@ -18,8 +18,8 @@ from mushroom_loco.environments.model import build_model
 from mushroom_loco.environments.observation import DEFAULT_PARTS, Observation
 from mushroom_loco.environments.registry import ENVIRONMENTS, parse_env_name
 from mushroom_loco.environments.rendering import OffscreenRenderer
-from mushroom_loco.environments.rewards import Reward, StepContext
-from mushroom_loco.environments.state import StateLayout
+from mushroom_loco.environments.rewards import Reward, StepContext, velocity_tracking_metric
+from mushroom_loco.environments.state import StateLayout, as_index
 from mushroom_loco.environments.termination import FallCheck
 from mushroom_loco.robots import RobotSpec
 
@@ -83,9 +83,12 @@ class LocoEnv(Environment):
         self._renderer: OffscreenRenderer | None = None
 
         self._rng = np.random.default_rng(seed)
-        self._goal = goal.sample(self._rng)
+        self._goal = goal.goals[0]  # until the first reset draws one
         self._target_velocity = goal.target_velocity(self._goal)
+        self._start_height = float(robot.default_base_height)
         self._action_shape = (robot.n_joints,)
+        self._base_vel_xy = as_index(self.layout.base_lin_vel[:2])
+        self._base_z = int(self.layout.base_pos[2])
 
         obs_low = np.full(self.observation.dim, -np.inf)
         obs_high = np.full(self.observation.dim, np.inf)
@@ -114,48 +117,62 @@ class LocoEnv(Environment):
     def reset(self, state=None) -> np.ndarray:
         """Start an episode from ``state`` (an ``InitialState``, or a vector [qpos, qvel(, goal)]),
         or from a draw of the initial-state distribution when ``state`` is None."""
-        if state is None:
-            state = self.initial_state.sample(self._rng, self.layout)
-        elif not isinstance(state, InitialState):
+        if state is not None and not isinstance(state, InitialState):
             state = self._state_from_vector(np.asarray(state, dtype=float))
+        state = self.draw_episode_start(self._rng, state)
         mujoco.mj_resetData(self._model, self._data)
         self._data.qpos[:] = state.qpos
         self._data.qvel[:] = state.qvel
         mujoco.mj_forward(self._model, self._data)
-        self._goal = (
-            np.asarray(state.goal, dtype=float)
-            if state.goal is not None
-            else self.goal_space.sample(self._rng)
-        )
+        self._goal = state.goal
         self._target_velocity = self.goal_space.target_velocity(self._goal)
-        self.fall_check.reset(self._data.qpos)
+        self._start_height = float(state.qpos[self._base_z])
         return self.observation(self._data.qpos, self._data.qvel, self._goal)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, dict]:
+        action = self.check_action(action)
+        self._data.ctrl[:] = self.control.ctrl(action)
+        mujoco.mj_step(self._model, self._data, nstep=self._n_substeps)
+        return self.outcome(
+            self._data.qpos, self._data.qvel, action, self._goal, self._target_velocity, self._start_height
+        )
+
+    # the pieces a batched env shares: each works on one state or on arrays of states --------
+    def draw_episode_start(self, rng: np.random.Generator, state: InitialState | None = None) -> InitialState:
+        """The start of an episode: ``state`` or a draw of the initial-state distribution, with
+        a goal (the state's own, else drawn from the goal space). All randomness comes from ``rng``."""
+        if state is None:
+            state = self.initial_state.sample(rng, self.layout)
+        goal = np.asarray(state.goal, dtype=float) if state.goal is not None else self.goal_space.sample(rng)
+        return InitialState(state.qpos, state.qvel, goal)
+
+    def check_action(self, action: np.ndarray) -> np.ndarray:
+        """The action as float array of the action shape (leading batch dims allowed), or ActionError."""
         action = np.asarray(action, dtype=float)
-        if action.shape != self._action_shape:
+        if action.shape[-1:] != self._action_shape or action.ndim > 2:
             raise ActionError(f"expected an action of shape {self._action_shape}, got {action.shape}")
         if not np.isfinite(action).all():
             raise ActionError(f"action has NaN or inf entries: {action}")
-        self._data.ctrl[:] = self.control.ctrl(action)
-        mujoco.mj_step(self._model, self._data, nstep=self._n_substeps)
+        return action
 
-        qpos, qvel = self._data.qpos, self._data.qvel
-        obs = self.observation(qpos, qvel, self._goal)
-        absorbing = self.fall_check(qpos)
-        base_velocity = qvel[self.layout.base_lin_vel[:2]]
-        err = self._target_velocity - base_velocity
-        info = {"tracking_reward": float(np.exp(-(err @ err)))}
-        reward = 0.0
+    def outcome(
+        self,
+        qpos: np.ndarray,
+        qvel: np.ndarray,
+        action: np.ndarray,
+        goal: np.ndarray,
+        target_velocity: np.ndarray,
+        start_height: float | np.ndarray,
+    ) -> tuple:
+        """(obs, reward, absorbing, info) after a control step, for one state or a batch."""
+        obs = self.observation(qpos, qvel, goal)
+        absorbing = self.fall_check(qpos, start_height)
+        base_velocity = qvel[..., self._base_vel_xy]
+        info = {"tracking_reward": velocity_tracking_metric(target_velocity, base_velocity)}
+        reward = np.zeros(qpos.shape[:-1]) if qpos.ndim > 1 else 0.0
         if self.reward_fn.weights:
             ctx = StepContext(
-                qpos.copy(),
-                qvel.copy(),
-                action,
-                self._goal,
-                base_velocity.copy(),
-                self._target_velocity,
-                absorbing,
+                qpos.copy(), qvel.copy(), action, goal, base_velocity.copy(), target_velocity, absorbing
             )
             reward, terms = self.reward_fn(ctx)
             info.update({f"reward_{name}": value for name, value in terms.items()})

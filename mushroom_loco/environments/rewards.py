@@ -14,7 +14,8 @@ import numpy as np
 
 @dataclass(frozen=True)
 class StepContext:
-    """What a reward term may look at after one control step."""
+    """What a reward term may look at after one control step (arrays carry a leading world axis
+    in a batched env)."""
 
     qpos: np.ndarray
     qvel: np.ndarray
@@ -25,19 +26,27 @@ class StepContext:
     absorbing: bool
 
 
-def velocity_tracking(ctx: StepContext) -> float:
-    """exp(−‖v* − v‖²): the thesis's per-step evaluation metric (seed 002, eq. 5.1)."""
-    err = ctx.target_velocity_xy - ctx.base_velocity_xy
-    return float(np.exp(-(err @ err)))
+def velocity_tracking_metric(target_velocity: np.ndarray, velocity: np.ndarray) -> float | np.ndarray:
+    """exp(−‖v* − v‖²): the thesis's per-step evaluation metric (seed 002, eq. 5.1), batched."""
+    err = np.asarray(target_velocity) - velocity
+    value = np.exp(-np.sum(err * err, axis=-1))
+    return float(value) if np.ndim(value) == 0 else value
 
 
-def alive(ctx: StepContext) -> float:
-    return 0.0 if ctx.absorbing else 1.0
+def velocity_tracking(ctx: StepContext) -> float | np.ndarray:
+    return velocity_tracking_metric(ctx.target_velocity_xy, ctx.base_velocity_xy)
 
 
-def action_magnitude(ctx: StepContext) -> float:
+def alive(ctx: StepContext) -> float | np.ndarray:
+    return (
+        1.0 - np.asarray(ctx.absorbing, dtype=float) if np.ndim(ctx.absorbing) else float(not ctx.absorbing)
+    )
+
+
+def action_magnitude(ctx: StepContext) -> float | np.ndarray:
     """‖a‖² of the normalized action; give it a negative weight to penalize effort."""
-    return float(ctx.action @ ctx.action)
+    value = np.sum(np.square(ctx.action), axis=-1)
+    return float(value) if np.ndim(value) == 0 else value
 
 
 REWARD_TERMS: dict[str, Callable[[StepContext], float]] = {
@@ -57,7 +66,8 @@ class Reward:
             raise ValueError(f"unknown reward terms {unknown}; expected some of {sorted(REWARD_TERMS)}")
         self.weights = weights
 
-    def __call__(self, ctx: StepContext) -> tuple[float, dict[str, float]]:
+    def __call__(self, ctx: StepContext) -> tuple[float | np.ndarray, dict]:
+        """Total and per-term values, for one step or a batch (arrays over worlds)."""
         values = {name: REWARD_TERMS[name](ctx) for name in self.weights}
         total = sum(self.weights[name] * value for name, value in values.items())
-        return float(total), values
+        return total, values

@@ -49,14 +49,16 @@ class StateLayout:
 
 
 def quat_to_rpy(quat: np.ndarray) -> np.ndarray:
-    """Roll, pitch, yaw (intrinsic z-y-x) of quaternions (..., 4) in w, x, y, z order."""
-    if quat.ndim == 1:  # one state per control step: scalar maths is ~10x cheaper than ufuncs
+    """Roll, pitch, yaw (intrinsic z-y-x) of quaternions (..., 4) in w, x, y, z order.
+
+    One implementation (scalar ``math``) for single states, batches and datasets alike, so a
+    batched world, a single env and a dataset row give bit-identical observations; for one
+    state per control step it is also ~10x cheaper than numpy ufuncs.
+    """
+    if quat.ndim == 1:
         return np.array(_rpy_scalar(*quat.tolist()))
-    w, x, y, z = quat[..., 0], quat[..., 1], quat[..., 2], quat[..., 3]
-    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
-    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    return np.stack([roll, pitch, yaw], axis=-1)
+    flat = quat.reshape(-1, 4).tolist()
+    return np.array([_rpy_scalar(*q) for q in flat]).reshape(quat.shape[:-1] + (3,))
 
 
 def _rpy_scalar(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mushroom_loco.environments.state import StateLayout, as_index, roll_pitch
+from mushroom_loco.environments.state import StateLayout, as_index, quat_to_rpy, roll_pitch
 
 
 class FallCheck:
@@ -24,15 +24,19 @@ class FallCheck:
         self.max_roll = max_roll
         self.max_pitch = max_pitch
         self.max_height_drop = max_height_drop
-        self.start_height = np.nan
 
-    def reset(self, qpos: np.ndarray) -> None:
-        self.start_height = float(qpos[self._z])
-
-    def __call__(self, qpos: np.ndarray) -> bool:
-        roll, pitch = roll_pitch(qpos[self._quat])
-        return bool(
-            abs(roll) > self.max_roll
-            or abs(pitch) > self.max_pitch
-            or not qpos[self._z] >= self.start_height - self.max_height_drop  # NaN height falls too
+    def __call__(self, qpos: np.ndarray, start_height: float | np.ndarray) -> bool | np.ndarray:
+        """Fallen? For one state (qpos (nq,), a bool) or a batch (qpos (N, nq), a bool array)."""
+        if qpos.ndim == 1:  # the single-env hot path: scalar maths
+            roll, pitch = roll_pitch(qpos[self._quat])
+            return bool(
+                abs(roll) > self.max_roll
+                or abs(pitch) > self.max_pitch
+                or not qpos[self._z] >= start_height - self.max_height_drop  # NaN height falls too
+            )
+        rpy = quat_to_rpy(qpos[:, self._quat])
+        return (
+            (np.abs(rpy[:, 0]) > self.max_roll)
+            | (np.abs(rpy[:, 1]) > self.max_pitch)
+            | ~(qpos[:, self._z] >= np.asarray(start_height) - self.max_height_drop)
         )

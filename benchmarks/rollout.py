@@ -1,0 +1,105 @@
+"""Rollout speed in one run: (a) mushroom-rl ``Core`` with one ``UnitreeA1``, (b) ``VectorCore``
+with N = 1, 8, 32, 64 worlds, (c) the physics floor: the same model and substeps stepped by
+``mujoco.rollout`` alone (no Python per step) on 1 and 2 threads. Every loop runs a PPO policy
+of the training size ([512, 256], mushroom-rl's GaussianTorchPolicy) except the floor, and no fit.
+
+    python benchmarks/rollout.py [--steps 12800] [--json out.json] [--smoke]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+
+import mujoco
+import numpy as np
+import torch
+from mujoco import rollout
+from mushroom_rl.core import Core
+
+from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig, build_policy_optimizer
+from mushroom_loco.algorithms.vector_core import VectorCore
+from mushroom_loco.environments import LocoEnv
+from mushroom_loco.environments.vector import BatchedLocoEnv
+
+ENV = "UnitreeA1.straight.position"
+
+
+def policy_agent(env: LocoEnv):
+    """A training-size PPO policy whose mean is the stand pose (std 0.05), so every loop simulates
+    a robot standing with small noise, like the floor's controls: physics cost depends on contacts."""
+    agent = build_policy_optimizer(env.info, PolicyOptimizerConfig(kind="ppo", std_0=0.05))
+    stand = env.control.action_for_pose(env.robot.default_pose)
+    with torch.no_grad():
+        agent.policy._mu.model.network.net[-1].bias.copy_(torch.as_tensor(stand))
+    agent.fit = lambda dataset, **kwargs: None  # collection speed only
+    return agent
+
+
+def core_steps_per_s(n_steps: int) -> float:
+    env = LocoEnv.make(ENV, seed=0)
+    core = Core(policy_agent(env), env)
+    t0 = time.perf_counter()
+    core.learn(n_steps=n_steps, n_steps_per_fit=n_steps, quiet=True)
+    return n_steps / (time.perf_counter() - t0)
+
+
+def vector_steps_per_s(n_envs: int, n_steps: int, n_threads: int = 2) -> float:
+    env = BatchedLocoEnv(ENV, n_envs, seed=0, n_threads=n_threads)
+    core = VectorCore(policy_agent(env.env), env)
+    n_steps = max(n_steps, 50 * n_envs)
+    t0 = time.perf_counter()
+    core.learn(n_steps=n_steps, n_steps_per_fit=n_steps, quiet=True)
+    elapsed = time.perf_counter() - t0
+    env.close()
+    return n_steps / elapsed
+
+
+def floor_steps_per_s(n_envs: int, n_control_steps: int, n_threads: int) -> float:
+    """``mujoco.rollout`` of n_envs standing A1 worlds under PD targets with small noise."""
+    env = LocoEnv.make(ENV, seed=0)
+    model, data = env.model, env.data
+    env.reset()
+    n_substeps = int(round(env.info.dt / model.opt.timestep))
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    state = np.zeros(mujoco.mj_stateSize(model, spec))
+    mujoco.mj_getState(model, data, state, spec)
+    rng = np.random.default_rng(0)
+    stand = env.control.action_for_pose(env.robot.default_pose)
+    actions = stand + rng.uniform(-0.05, 0.05, (n_envs, n_control_steps, env.robot.n_joints))
+    control = np.repeat(env.control.ctrl(actions), n_substeps, axis=1)
+    runner = rollout.Rollout(nthread=n_threads)
+    datas = [mujoco.MjData(model) for _ in range(n_threads)]
+    t0 = time.perf_counter()
+    runner.rollout(model, datas, np.tile(state, (n_envs, 1)), control)
+    return n_envs * n_control_steps / (time.perf_counter() - t0)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--steps", type=int, default=12800, help="transitions per measurement")
+    parser.add_argument("--json", type=str, default=None)
+    parser.add_argument("--smoke", action="store_true", help="tiny run for CI")
+    args = parser.parse_args()
+    torch.set_num_threads(1)  # the physics threads get the cores
+    steps = 640 if args.smoke else args.steps
+    rows = {"core_1_env": core_steps_per_s(steps // 4)}
+    for n in (1, 8, 32, 64):
+        rows[f"vector_core_N{n}"] = vector_steps_per_s(n, steps)
+    rows["floor_1_thread"] = floor_steps_per_s(32, max(10, steps // 32), 1)
+    rows["floor_2_threads"] = floor_steps_per_s(32, max(10, steps // 32), 2)
+    floor, core = rows["floor_2_threads"], rows["core_1_env"]
+    print(f"{'loop':<20}{'steps/s':>10}{'/ 2-thread floor':>18}{'/ Core':>9}")
+    for name, value in rows.items():
+        print(f"{name:<20}{value:>10.0f}{value / floor:>18.2f}{value / core:>9.1f}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"machine": platform.platform(), "env": ENV, "steps_per_s": rows}, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()
