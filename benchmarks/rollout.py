@@ -3,7 +3,7 @@ with N = 1, 8, 32, 64 worlds, (c) the physics floor: the same model and substeps
 ``mujoco.rollout`` alone (no Python per step) on 1 and 2 threads. Every loop runs a PPO policy
 of the training size ([512, 256], mushroom-rl's GaussianTorchPolicy) except the floor, and no fit.
 
-    python benchmarks/rollout.py [--steps 12800] [--json out.json] [--smoke]
+    python benchmarks/rollout.py [--steps 12800] [--rounds 3] [--json out.json] [--smoke]
 """
 
 from __future__ import annotations
@@ -82,23 +82,35 @@ def main() -> None:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--steps", type=int, default=12800, help="transitions per measurement")
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved repeats; medians are printed")
     parser.add_argument("--json", type=str, default=None)
     parser.add_argument("--smoke", action="store_true", help="tiny run for CI")
     args = parser.parse_args()
     torch.set_num_threads(1)  # the physics threads get the cores
     steps = 640 if args.smoke else args.steps
-    rows = {"core_1_env": core_steps_per_s(steps // 4)}
-    for n in (1, 8, 32, 64):
-        rows[f"vector_core_N{n}"] = vector_steps_per_s(n, steps)
-    rows["floor_1_thread"] = floor_steps_per_s(32, max(10, steps // 32), 1)
-    rows["floor_2_threads"] = floor_steps_per_s(32, max(10, steps // 32), 2)
+    rounds = 1 if args.smoke else args.rounds
+    measurements = {
+        "core_1_env": lambda: core_steps_per_s(steps // 4),
+        **{f"vector_core_N{n}": (lambda n=n: vector_steps_per_s(n, steps)) for n in (1, 8, 32, 64)},
+        "floor_1_thread": lambda: floor_steps_per_s(32, max(10, steps // 32), 1),
+        "floor_2_threads": lambda: floor_steps_per_s(32, max(10, steps // 32), 2),
+    }
+    samples: dict[str, list[float]] = {name: [] for name in measurements}
+    for _ in range(rounds):  # interleaved rounds, so machine noise hits every loop alike
+        for name, measure in measurements.items():
+            samples[name].append(measure())
+    rows = {name: float(np.median(values)) for name, values in samples.items()}
     floor, core = rows["floor_2_threads"], rows["core_1_env"]
     print(f"{'loop':<20}{'steps/s':>10}{'/ 2-thread floor':>18}{'/ Core':>9}")
     for name, value in rows.items():
         print(f"{name:<20}{value:>10.0f}{value / floor:>18.2f}{value / core:>9.1f}")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"machine": platform.platform(), "env": ENV, "steps_per_s": rows}, f, indent=2)
+            json.dump(
+                {"machine": platform.platform(), "env": ENV, "steps_per_s": rows, "samples": samples},
+                f,
+                indent=2,
+            )
 
 
 if __name__ == "__main__":

@@ -48,7 +48,8 @@ class BatchedLocoEnv:
         self._ctrl = np.zeros((n_envs, model.nu))
         n_threads = min(n_threads, n_envs)
         self._chunks = [np.arange(i, n_envs, n_threads) for i in range(n_threads)]
-        self._pool = ThreadPoolExecutor(n_threads) if n_threads > 1 else None
+        # the calling thread steps the first chunk itself; the pool's threads step the others
+        self._pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
         self._z = int(self.env.layout.base_pos[2])
 
     def seed(self, seed: int) -> None:
@@ -83,10 +84,10 @@ class BatchedLocoEnv:
         self._ctrl[:] = self.env.control.ctrl(actions)
         active = np.ones(self.n_envs, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
         chunks = [chunk[active[chunk]] for chunk in self._chunks]
-        if self._pool is None:
-            self._step_worlds(chunks[0])
-        else:
-            list(self._pool.map(self._step_worlds, chunks))
+        others = [] if self._pool is None else [self._pool.submit(self._step_worlds, c) for c in chunks[1:]]
+        self._step_worlds(chunks[0])
+        for future in others:
+            future.result()
         obs, reward, absorbing, info = self.env.outcome(
             self.qpos, self.qvel, actions, self.goals, self.target_velocity, self.start_height
         )
