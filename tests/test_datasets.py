@@ -210,15 +210,21 @@ def test_failed_write_keeps_old_file(dataset: TrajectoryDataset, tmp_path, monke
     path = save_dataset(dataset, tmp_path / "walk.npz")
     before = path.read_bytes()
 
-    def broken_savez(file, **arrays):
+    def broken_write(file, arrays):
         file.write(b"half a file")
         raise OSError("disk full")
 
-    monkeypatch.setattr(dataset_io.np, "savez_compressed", broken_savez)
+    monkeypatch.setattr(dataset_io, "_write_npz", broken_write)
     with pytest.raises(OSError, match="disk full"):
         save_dataset(dataset.trajectory(0), path)
     assert os.listdir(tmp_path) == ["walk.npz"]
     assert path.read_bytes() == before
+
+
+def test_same_dataset_gives_identical_bytes(dataset: TrajectoryDataset, tmp_path) -> None:
+    first = save_dataset(dataset, tmp_path / "a.npz").read_bytes()
+    second = save_dataset(dataset.copy(), tmp_path / "b.npz").read_bytes()
+    assert first == second
 
 
 def _write_npz(path, **arrays) -> None:

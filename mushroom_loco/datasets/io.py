@@ -35,7 +35,7 @@ def save_dataset(dataset: TrajectoryDataset, path: str | os.PathLike[str]) -> Pa
     fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "wb") as f:
-            np.savez_compressed(f, **arrays)
+            _write_npz(f, arrays)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp_name, path)
@@ -118,6 +118,17 @@ def load_dataset(
     )
     validate(dataset, robot=robot, frequency=frequency, velocity_tolerance=velocity_tolerance)
     return dataset
+
+
+def _write_npz(f, arrays: dict[str, np.ndarray]) -> None:
+    """``np.savez_compressed`` with a fixed timestamp on every member, so that the same dataset
+    always gives the same bytes (same seed → identical file)."""
+    with zipfile.ZipFile(f, mode="w", compression=zipfile.ZIP_DEFLATED) as archive:
+        for key, value in arrays.items():
+            info = zipfile.ZipInfo(f"{key}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            with archive.open(info, "w", force_zip64=True) as member:
+                np.lib.format.write_array(member, np.asanyarray(value), allow_pickle=False)
 
 
 def _read_npz(path: Path) -> dict[str, np.ndarray]:

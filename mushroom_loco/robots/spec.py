@@ -19,6 +19,22 @@ class UnknownRobotError(UnknownNameError):
 
 
 @dataclass(frozen=True)
+class LegGeometry:
+    """Kinematics of a 3-DoF quadruped leg (abduction about x, thigh and knee about y).
+
+    hip_offsets: abduction-joint origins in the base frame, per leg; abduction_offsets: y offset
+    from the abduction joint to the thigh joint, per leg (left +, right −); thigh_length and
+    calf_length: knee-to-thigh and foot-to-knee distances along −z at zero angles; foot_radius.
+    """
+
+    hip_offsets: tuple[tuple[float, float, float], ...]
+    abduction_offsets: tuple[float, ...]
+    thigh_length: float
+    calf_length: float
+    foot_radius: float
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """Facts of one robot; tuples keep the dataclass hashable and immutable.
 
@@ -42,6 +58,7 @@ class RobotSpec:
         hand_bodies: bodies of the hands (humanoids), in left/right order; empty for quadrupeds.
         force_sites: sites where external perturbation forces are applied (e.g. wrists, hands).
         armature: reflected rotor inertia per joint (kg·m²) where the gains derive from it.
+        legs: leg kinematics for analytic IK (quadrupeds), None otherwise.
     """
 
     name: str
@@ -63,6 +80,7 @@ class RobotSpec:
     hand_bodies: tuple[str, ...] = ()
     force_sites: tuple[str, ...] = ()
     armature: tuple[float, ...] = ()
+    legs: LegGeometry | None = None
 
     def __post_init__(self) -> None:
         n = len(self.joint_names)

@@ -7,10 +7,11 @@ damping of the model (1 N·m·s/rad abduction, 2 hip/knee) damps it, so ``kd`` i
 
 from pathlib import Path
 
-from mushroom_loco.robots.spec import RobotSpec
+from mushroom_loco.robots.spec import LegGeometry, RobotSpec
 
 LEGS = ("FR", "FL", "RR", "RL")
 LEG_JOINTS = ("hip", "thigh", "calf")
+LEG_SIGNS = ((1, -1), (1, 1), (-1, -1), (-1, 1))  # (front +, left +) of FR, FL, RR, RL
 
 HIP_RANGE = (-0.802851, 0.802851)
 THIGH_RANGE = (-1.0472, 4.18879)
@@ -33,5 +34,12 @@ A1 = RobotSpec(
     feet=tuple(f"{leg}_foot_site" for leg in LEGS),
     foot_bodies=tuple(f"{leg}_calf" for leg in LEGS),
     foot_geoms=tuple(f"{leg}_foot" for leg in LEGS),
+    legs=LegGeometry(
+        hip_offsets=tuple((sx * 0.183, sy * 0.047, 0.0) for sx, sy in LEG_SIGNS),
+        abduction_offsets=tuple(sy * 0.08505 for _, sy in LEG_SIGNS),
+        thigh_length=0.2,
+        calf_length=0.2,
+        foot_radius=0.02,
+    ),
     mass=12.45,
 )

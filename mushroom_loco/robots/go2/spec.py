@@ -7,10 +7,11 @@ and 30.1 rad/s. kp 20 alone lets the stand sag to ~0.19 m; see ``robots.statics`
 
 from pathlib import Path
 
-from mushroom_loco.robots.spec import RobotSpec
+from mushroom_loco.robots.spec import LegGeometry, RobotSpec
 
 LEGS = ("FR", "FL", "RR", "RL")
 LEG_JOINTS = ("hip", "thigh", "calf")
+LEG_SIGNS = ((1, -1), (1, 1), (-1, -1), (-1, 1))  # (front +, left +) of FR, FL, RR, RL
 
 HIP_RANGE = (-1.0472, 1.0472)
 FRONT_THIGH_RANGE = (-1.5708, 3.4907)
@@ -42,5 +43,12 @@ GO2 = RobotSpec(
     feet=tuple(f"{leg}_foot_site" for leg in LEGS),
     foot_bodies=tuple(f"{leg}_calf" for leg in LEGS),
     foot_geoms=tuple(f"{leg}_foot" for leg in LEGS),
+    legs=LegGeometry(
+        hip_offsets=tuple((sx * 0.1934, sy * 0.0465, 0.0) for sx, sy in LEG_SIGNS),
+        abduction_offsets=tuple(sy * 0.0955 for _, sy in LEG_SIGNS),
+        thigh_length=0.213,
+        calf_length=0.213,
+        foot_radius=0.022,
+    ),
     mass=15.21,
 )

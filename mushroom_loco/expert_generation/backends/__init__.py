@@ -1,0 +1,1 @@
+"""Simulator backends for the expert controller: each converts its simulator into ``RobotState``."""

@@ -1,0 +1,73 @@
+"""Our own MuJoCo models as the expert's simulator (torque motors at the spec's limits)."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from mushroom_loco.datasets.quaternion import quat_multiply, yaw_quaternion
+from mushroom_loco.environments.control import TorqueControl
+from mushroom_loco.environments.model import build_model
+from mushroom_loco.expert_generation.state import RobotState, SimulatorBackend
+from mushroom_loco.robots import RobotSpec
+
+
+class MuJoCoBackend(SimulatorBackend):
+    """``robot``'s MJCF with torque motors; ``timestep`` defaults to 1 ms (the thesis's rate)."""
+
+    name = "mujoco"
+
+    def __init__(self, robot: RobotSpec, timestep: float = 0.001) -> None:
+        self.robot = robot
+        self.model = build_model(robot, TorqueControl(robot), timestep)
+        self.data = mujoco.MjData(self.model)
+        self.dt = float(self.model.opt.timestep)
+        self._steps = 0
+        self._site_ids = [self.model.site(name).id for name in robot.feet]
+        self._foot_geoms = np.array([self.model.geom(name).id for name in robot.foot_geoms])
+        self._dofs = np.array([int(self.model.joint(n).dofadr[0]) for n in robot.joint_names])
+        self._qadr = np.array([int(self.model.joint(n).qposadr[0]) for n in robot.joint_names])
+        self._jac = np.zeros((3, self.model.nv))
+        self._limits = np.asarray(robot.torque_limits)
+
+    def reset(self, yaw: float = 0.0) -> RobotState:
+        mujoco.mj_resetData(self.model, self.data)
+        qpos = self.robot.default_qpos.copy()
+        qpos[3:7] = quat_multiply(yaw_quaternion(yaw), qpos[3:7])
+        self.data.qpos[:] = qpos
+        mujoco.mj_forward(self.model, self.data)
+        self._steps = 0
+        return self.read()
+
+    def read(self) -> RobotState:
+        model, data = self.model, self.data
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, data.qpos[3:7])
+        jacobians = np.empty((len(self._site_ids), 3, len(self._dofs)))
+        for k, site in enumerate(self._site_ids):
+            mujoco.mj_jacSite(model, data, self._jac, None, site)
+            jacobians[k] = self._jac[:, self._dofs]
+        n = data.ncon
+        touching = np.concatenate([data.contact.geom1[:n], data.contact.geom2[:n]])
+        return RobotState(
+            base_position=data.qpos[0:3].copy(),
+            base_quat=data.qpos[3:7].copy(),
+            base_lin_vel=data.qvel[0:3].copy(),
+            base_ang_vel=rot.reshape(3, 3) @ data.qvel[3:6],
+            joint_pos=data.qpos[self._qadr].copy(),
+            joint_vel=data.qvel[self._dofs].copy(),
+            foot_positions=data.site_xpos[self._site_ids].copy(),
+            foot_jacobians=jacobians,
+            contacts=np.isin(self._foot_geoms, touching),
+            time=self._steps * self.dt,
+        )
+
+    def apply_torques(self, torques: np.ndarray) -> None:
+        self.data.ctrl[:] = np.clip(torques, -self._limits, self._limits)
+
+    def step(self) -> None:
+        mujoco.mj_step(self.model, self.data)
+        self._steps += 1
+
+    def mujoco_state(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.data.qpos.copy(), self.data.qvel.copy()

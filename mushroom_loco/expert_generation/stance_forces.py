@@ -1,0 +1,77 @@
+"""Adapters from the controller's view (a ``RobotState`` and the MPC reference) to the stance
+QPs of ``stance_qp``: the horizon convex MPC or the single-step force QP."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mushroom_loco.expert_generation.stance_qp import (
+    BodyState,
+    ConvexMPC,
+    ConvexMPCConfig,
+    RobotParams,
+    SingleStepForceQP,
+    SingleStepQPConfig,
+)
+from mushroom_loco.expert_generation.state import RobotState
+
+
+class MPCStance:
+    """Ground forces from the convex MPC over the gait's contact schedule (fallback to the last
+    plan if OSQP fails once, so a single bad solve does not drop the robot)."""
+
+    def __init__(self, params: RobotParams, horizon: int, dt: float) -> None:
+        self.solver = ConvexMPC(params, ConvexMPCConfig(horizon=horizon, dt=dt, on_failure="fallback"))
+
+    def forces(
+        self,
+        rpy: np.ndarray,
+        com: np.ndarray,
+        state: RobotState,
+        feet_rel: np.ndarray,
+        reference: np.ndarray,
+        schedule: np.ndarray,
+        in_stance: np.ndarray,
+    ) -> np.ndarray:
+        schedule = schedule.copy()
+        schedule[0] = in_stance
+        body = BodyState(rpy, com, state.base_ang_vel, state.base_lin_vel)
+        return self.solver.solve(body, feet_rel, schedule, reference)
+
+    @property
+    def last_solve_time(self) -> float:
+        return self.solver.stats.wall_time
+
+
+class SingleStepStance:
+    """The thesis expert's stance controller: PD on the body pose to a desired wrench, one QP."""
+
+    def __init__(self, params: RobotParams) -> None:
+        config = SingleStepQPConfig(on_failure="fallback")
+        config.kp_linear = np.array([0.0, 0.0, 100.0])
+        self.solver = SingleStepForceQP(params, config)
+
+    def forces(
+        self,
+        rpy: np.ndarray,
+        com: np.ndarray,
+        state: RobotState,
+        feet_rel: np.ndarray,
+        reference: np.ndarray,
+        schedule: np.ndarray,
+        in_stance: np.ndarray,
+    ) -> np.ndarray:
+        body = BodyState(rpy, com, state.base_ang_vel, state.base_lin_vel)
+        desired = BodyState.from_vector(reference[0])
+        return self.solver.solve(body, desired, feet_rel, in_stance)
+
+    @property
+    def last_solve_time(self) -> float:
+        return self.solver.stats.wall_time
+
+
+def make_stance_solver(kind: str, mass: float, inertia: np.ndarray, config) -> MPCStance | SingleStepStance:
+    params = RobotParams(mass=mass, body_inertia=inertia, friction=config.friction)
+    if kind == "mpc":
+        return MPCStance(params, config.horizon, config.mpc_dt)
+    return SingleStepStance(params)
