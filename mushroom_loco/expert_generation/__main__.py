@@ -1,0 +1,104 @@
+"""Command line: generate expert demonstrations and write one validated dataset.
+
+python -m mushroom_loco.expert_generation --robot a1 --backend pybullet --out data/a1_8dir.npz
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from mushroom_loco.datasets import load_dataset, save_dataset
+from mushroom_loco.environments.goals import EIGHT_DIRECTIONS
+from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate
+from mushroom_loco.registry import UnknownNameError
+
+
+def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, GenerationConfig]:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--out", type=Path, required=True, help="dataset file (.npz) to write")
+    parser.add_argument("--robot", default="a1")
+    parser.add_argument("--backend", default="mujoco", help="mujoco or pybullet")
+    parser.add_argument("--gait", default="trot", help="trot, pace, pronk, bound or walk")
+    parser.add_argument("--stance-solver", default="mpc", help="mpc (horizon convex MPC) or qp (single step)")
+    parser.add_argument(
+        "--directions",
+        type=float,
+        nargs="+",
+        default=None,
+        help="world directions in degrees (default the 8 compass directions)",
+    )
+    parser.add_argument(
+        "--speed", type=float, default=None, help="m/s (default: --speed-fraction of the ellipse)"
+    )
+    parser.add_argument("--speed-fraction", type=float, default=0.85)
+    parser.add_argument(
+        "--noise-seeds", type=int, default=3, help="trajectories per direction; seed 0 noise-free"
+    )
+    parser.add_argument("--noise-std", type=float, default=0.02, help="torque noise std / torque limit")
+    parser.add_argument(
+        "--samples", type=int, default=50_000, help="samples per trajectory at the record rate"
+    )
+    parser.add_argument("--record-rate", type=float, default=500.0)
+    parser.add_argument(
+        "--env-rate", type=float, default=100.0, help="resample to this rate; 0 keeps the record rate"
+    )
+    parser.add_argument(
+        "--yaw-augmentation", type=float, nargs="*", default=(), help="extra yaw copies (degrees)"
+    )
+    parser.add_argument("--random-start-yaw", action="store_true")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--quiet", action="store_true")
+    args = parser.parse_args(argv)
+    config = GenerationConfig(
+        robot=args.robot,
+        backend=args.backend,
+        gait=args.gait,
+        stance_solver=args.stance_solver,
+        directions=EIGHT_DIRECTIONS if args.directions is None else tuple(np.deg2rad(args.directions)),
+        speed=args.speed,
+        speed_fraction=args.speed_fraction,
+        n_noise_seeds=args.noise_seeds,
+        noise_std=args.noise_std,
+        samples_per_trajectory=args.samples,
+        record_rate=args.record_rate,
+        env_rate=args.env_rate or None,
+        yaw_augmentation=tuple(np.deg2rad(args.yaw_augmentation)),
+        random_start_yaw=args.random_start_yaw,
+        seed=args.seed,
+    )
+    return args, config
+
+
+def main(argv: list[str] | None = None) -> int:
+    try:
+        args, config = parse_args(argv)
+        dataset, stats = generate(config, quiet=False)
+    except (ValueError, UnknownNameError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    path = save_dataset(dataset, args.out)
+    load_dataset(path)  # read back: what was written validates
+    print(
+        json.dumps(
+            {
+                "path": str(path),
+                "samples": len(dataset),
+                "trajectories": dataset.n_trajectories,
+                "frequency": dataset.frequency,
+                **stats,
+            },
+            indent=2,
+        )
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
