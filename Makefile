@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export MUJOCO_GL ?= egl
 
-.PHONY: venv demo test test-all bench lint clean
+.PHONY: venv demo env-demo test test-all bench lint clean
 
 venv: $(STAMP)
 
@@ -19,6 +19,9 @@ $(STAMP): setup.py constraints.txt
 
 demo: $(STAMP)
 	$(BIN)/python -m mushroom_loco.demo --out outputs/demo
+
+env-demo: $(STAMP)
+	$(BIN)/python -m mushroom_loco.env_demo --out outputs/env_demo
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q -m "not slow"

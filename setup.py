@@ -27,6 +27,7 @@ setup(
         "osqp>=0.6.5",
         "imageio>=2.34",
         "imageio-ffmpeg>=0.5",
+        "tensorboardX>=2.6",
     ],
     extras_require={"dev": ["pytest>=8", "ruff>=0.5"]},
 )

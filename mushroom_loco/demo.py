@@ -1,150 +1,96 @@
-"""The README's main job until the training pipeline lands: load the A1 environment, run the
-standing controller (PD targets at the default pose) and a random torque policy, print what
-happened (steps, falls, base height, tracking metric) and write videos and a summary picture.
+"""The README's main job: the thesis pipeline end to end at a small budget.
 
-    python -m mushroom_loco.demo --out outputs/demo
+1. generate a short A1 straight-walk dataset with the MPC expert (MuJoCo, 2 noise seeds);
+2. train GAILfO (TRPO) on ``UnitreeA1.straight.torque`` for 2 seeds with the vector core;
+3. write seed-averaged curves, a results table, the foot-height (gait) plot and a video of the
+   best agent, and print where they are.
+
+    python -m mushroom_loco.demo [--out outputs/demo] [--epochs 6] [--full]
+
+``--full`` runs the thesis's full-length grids locally instead (launchers/a1_irl, days of compute).
 """
 
-from __future__ import annotations
-
 import argparse
-import json
 import os
+import subprocess
 import sys
-from dataclasses import asdict, dataclass
+import time
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-import numpy as np  # noqa: E402
-
+from mushroom_loco.algorithms import GAILfO  # noqa: E402
+from mushroom_loco.datasets import save_dataset  # noqa: E402
 from mushroom_loco.environments import LocoEnv  # noqa: E402
-from mushroom_loco.environments.rendering import write_video  # noqa: E402
+from mushroom_loco.experiments.imitation import experiment  # noqa: E402
+from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate  # noqa: E402
+from mushroom_loco.plotting import plot_grid_curves, results_table  # noqa: E402
+from mushroom_loco.plotting.gait import gait_report  # noqa: E402
 from mushroom_loco.utils.files import atomic_path  # noqa: E402
 
-
-@dataclass
-class RolloutSummary:
-    policy: str
-    env: str
-    steps: int
-    falls: int
-    base_height_min: float
-    base_height_mean: float
-    base_height_final: float
-    mean_tracking_reward: float
-
-
-def rollout(env: LocoEnv, policy, n_steps: int, frame_every: int) -> tuple[RolloutSummary, np.ndarray, list]:
-    """Run ``policy(obs) -> action`` for ``n_steps``, resetting after a fall; returns heights and frames."""
-    obs = env.reset()
-    heights, tracking, frames, falls, episode_steps = [], [], [], 0, 0
-    for step in range(n_steps):
-        obs, _, absorbing, info = env.step(policy(obs))
-        heights.append(env.base_height)
-        tracking.append(info["tracking_reward"])
-        episode_steps += 1
-        if frame_every and step % frame_every == 0:
-            frames.append(env.render())
-        if absorbing or episode_steps >= env.info.horizon:
-            falls += int(absorbing)
-            episode_steps = 0
-            obs = env.reset()
-    heights = np.asarray(heights)
-    summary = RolloutSummary(
-        "",
-        "",
-        n_steps,
-        falls,
-        float(heights.min()),
-        float(heights.mean()),
-        float(heights[-1]),
-        float(np.mean(tracking)),
-    )
-    return summary, heights, frames
-
-
-def save_summary_figure(path: Path, runs: dict[str, tuple[np.ndarray, list]], dt: float) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(
-        len(runs), 4, figsize=(16, 3.2 * len(runs)), gridspec_kw={"width_ratios": [1, 1, 1, 1.6]}
-    )
-    for row, (name, (heights, frames)) in zip(np.atleast_2d(axes), runs.items()):
-        picks = np.linspace(0, len(frames) - 1, 3).astype(int) if frames else []
-        for ax, idx in zip(row[:3], picks):
-            ax.imshow(frames[idx])
-            ax.set_axis_off()
-        row[0].set_title(name, loc="left")
-        row[3].plot(np.arange(len(heights)) * dt, heights)
-        row[3].set_xlabel("time (s)")
-        row[3].set_ylabel("base height (m)")
-        row[3].grid(alpha=0.3)
-    fig.tight_layout()
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=80)
-    plt.close(fig)
+ENV = "UnitreeA1.straight.torque"
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
+    parser.add_argument("--out", type=Path, default=Path("outputs/demo"))
+    parser.add_argument("--epochs", type=int, default=6)
+    parser.add_argument("--steps-per-epoch", type=int, default=20_000)
+    parser.add_argument("--seeds", type=int, default=2)
     parser.add_argument(
-        "--out", type=Path, default=Path("outputs/demo"), help="folder for videos and figures"
+        "--full", action="store_true", help="run the full-length thesis grids (launchers/a1_irl)"
     )
-    parser.add_argument("--seconds", type=float, default=5.0, help="simulated seconds per policy")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--no-video", action="store_true", help="skip rendering (prints the summary only)")
     args = parser.parse_args(argv)
+    if args.full:
+        launcher = Path(__file__).resolve().parents[1] / "launchers" / "a1_irl" / "launcher.py"
+        return subprocess.call([sys.executable, str(launcher), "--grid", "all", "--local"])
 
-    rng = np.random.default_rng(args.seed)
-    runs, summaries = {}, []
-    for policy_name, env_name in (
-        ("standing PD controller", "UnitreeA1.straight.position"),
-        ("random torques", "UnitreeA1.straight.torque"),
-    ):
-        env = LocoEnv.make(env_name, seed=args.seed)
-        if policy_name.startswith("standing"):
-            stand = env.control.action_for_pose(env.robot.default_pose)
-
-            def policy(obs, stand=stand):
-                return stand
-        else:
-
-            def policy(obs, shape=env.info.action_space.shape):
-                return rng.uniform(-1.0, 1.0, size=shape)
-
-        n_steps = int(round(args.seconds / env.info.dt))
-        frame_every = 0 if args.no_video else 4
-        summary, heights, frames = rollout(env, policy, n_steps, frame_every)
-        summary.policy, summary.env = policy_name, env_name
-        summaries.append(summary)
-        runs[policy_name] = (heights, frames)
-        if frames:
-            write_video(
-                args.out / f"{policy_name.split()[0]}.mp4", frames, fps=1.0 / (env.info.dt * frame_every)
-            )
-        env.stop()
-
-    print(
-        f"{'policy':<24}{'env':<30}{'steps':>7}{'falls':>7}{'h_min':>8}{'h_mean':>8}{'h_end':>8}{'track':>8}"
-    )
-    for s in summaries:
-        print(
-            f"{s.policy:<24}{s.env:<30}{s.steps:>7}{s.falls:>7}{s.base_height_min:>8.3f}"
-            f"{s.base_height_mean:>8.3f}{s.base_height_final:>8.3f}{s.mean_tracking_reward:>8.3f}"
+    t0 = time.perf_counter()
+    out = args.out
+    expert_path = out / "expert_straight.npz"
+    if not expert_path.exists():
+        print("1/3 generating MPC demonstrations (MuJoCo, straight, 2 noise seeds × 20 s)")
+        dataset, _ = generate(
+            GenerationConfig(directions=(0.0,), n_noise_seeds=2, samples_per_trajectory=10_000)
         )
-    args.out.mkdir(parents=True, exist_ok=True)
-    with atomic_path(args.out / "summary.json") as tmp:
-        tmp.write_text(json.dumps([asdict(s) for s in summaries], indent=2))
-    if not args.no_video:
-        save_summary_figure(args.out / "summary.png", runs, dt=0.01)
-        print(f"wrote {args.out}/standing.mp4, {args.out}/random.mp4, {args.out}/summary.png")
-    print(f"wrote {args.out}/summary.json")
+        save_dataset(dataset, expert_path)
+    runs = out / "runs" / "algorithm__GAILfO"
+    for seed in range(args.seeds):
+        print(
+            f"2/3 training GAILfO, seed {seed} "
+            f"({args.epochs} epochs x {args.steps_per_epoch} steps, 8 worlds)"
+        )
+        experiment(
+            env_name=ENV,
+            algorithm="GAILfO",
+            dataset_path=str(expert_path),
+            n_epochs=args.epochs,
+            n_steps_per_epoch=args.steps_per_epoch,
+            n_steps_per_fit=1000,
+            n_eval_episodes=4,
+            n_envs=8,
+            checkpoint_every=2,
+            seed=seed,
+            results_dir=str(runs),
+        )
+    print("3/3 plots, table, gait and video")
+    plots = out / "plots"
+    figures = [
+        p
+        for column in ("R_deterministic", "length_deterministic")
+        for p in plot_grid_curves(out / "runs", plots, column)
+    ]
+    table = results_table(out / "runs")
+    with atomic_path(plots / "results.md") as tmp:
+        tmp.write_text(table)
+    agent = GAILfO.load(runs / "0" / "agent_best.msh")
+    report = gait_report(agent, LocoEnv.make(ENV, seed=123), plots, n_steps=500)
+    print(table)
+    for path in [*figures, plots / "results.md", report["foot_heights"], report["video"]]:
+        print("wrote", path)
+    print(f"done in {time.perf_counter() - t0:.0f} s")
     return 0
 
 

@@ -38,6 +38,9 @@ def save_dataset(dataset: TrajectoryDataset, path: str | os.PathLike[str]) -> Pa
             _write_npz(f, arrays)
             f.flush()
             os.fsync(f.fileno())
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp_name, 0o666 & ~umask)  # mkstemp makes 0600; a dataset is meant to be shared
         os.replace(tmp_name, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

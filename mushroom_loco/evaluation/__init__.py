@@ -1,0 +1,1 @@
+"""Evaluation metrics of locomotion agents (the seed papers' metrics)."""

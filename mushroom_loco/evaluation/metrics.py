@@ -1,0 +1,32 @@
+"""Episode metrics from a mushroom-rl dataset and the env's ``info`` lists.
+
+R (thesis, seed 002, eq. 5.1): Σ_t exp(−‖v* − v_t‖²) over an episode of at most 1000 steps
+(1000 = perfect tracking for the whole horizon); also the mean episode length and J, the mean
+discounted return of the dataset's rewards.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def episode_bounds(dataset: list) -> list[tuple[int, int]]:
+    """(start, stop) row ranges of the episodes in a dataset (``last`` closes each)."""
+    lasts = np.flatnonzero([sample[5] for sample in dataset])
+    starts = np.r_[0, lasts[:-1] + 1]
+    return list(zip(starts.tolist(), (lasts + 1).tolist()))
+
+
+def episode_metrics(dataset: list, info: dict, gamma: float) -> dict[str, float]:
+    """Mean R, episode length and discounted return J over the dataset's complete episodes."""
+    bounds = episode_bounds(dataset)
+    if not bounds:
+        raise ValueError("the dataset holds no complete episode")
+    tracking = np.asarray(info["tracking_reward"], dtype=float)
+    rewards = np.array([sample[2] for sample in dataset], dtype=float)
+    r_values, lengths, returns = [], [], []
+    for start, stop in bounds:
+        r_values.append(tracking[start:stop].sum())
+        lengths.append(stop - start)
+        returns.append(float(np.sum(rewards[start:stop] * gamma ** np.arange(stop - start))))
+    return {"R": float(np.mean(r_values)), "length": float(np.mean(lengths)), "J": float(np.mean(returns))}

@@ -1,0 +1,194 @@
+"""The thesis study pipeline: experiment runs write, checkpoint and resume; launcher grids and SLURM
+scripts; seed-averaged plots and tables from results folders; clear errors for bad folders."""
+
+import importlib.util
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from mushroom_loco.datasets import save_dataset
+from mushroom_loco.experiments.imitation import experiment, read_metrics
+from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate
+from mushroom_loco.plotting import ResultsError, load_results, plot_grid_curves, results_table, seed_average
+from mushroom_loco.plotting.__main__ import main as plotting_main
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = dict(
+    n_steps_per_epoch=800,
+    n_steps_per_fit=400,
+    n_eval_episodes=2,
+    n_envs=2,
+    actor_hidden="16",
+    disc_hidden="16",
+    disc_batch_size=64,
+    disc_fit_every=1,
+)
+
+
+@pytest.fixture(scope="module")
+def expert_path(tmp_path_factory):
+    dataset, _ = generate(
+        GenerationConfig(directions=(0.0,), n_noise_seeds=1, samples_per_trajectory=800), quiet=True
+    )
+    return save_dataset(dataset, tmp_path_factory.mktemp("expert") / "expert.npz")
+
+
+def test_two_epoch_run_writes_metrics_checkpoints_and_done(expert_path, tmp_path):
+    last = experiment(
+        dataset_path=str(expert_path),
+        n_epochs=2,
+        checkpoint_every=1,
+        seed=3,
+        results_dir=str(tmp_path),
+        **TINY,
+    )
+    run = tmp_path / "3"
+    for name in (
+        "config.json",
+        "metrics.csv",
+        "state.json",
+        "agent_epoch_1.msh",
+        "agent_epoch_2.msh",
+        "agent_best.msh",
+        "done",
+    ):
+        assert (run / name).exists(), name
+    assert list((run / "tensorboard").iterdir()), "TensorBoard events"
+    rows = read_metrics(run)
+    assert [row["epoch"] for row in rows] == [1.0, 2.0] and rows[-1]["env_steps"] == 1600
+    assert 0.0 <= rows[-1]["R_deterministic"] <= 1000.0 and 1 <= rows[-1]["length_stochastic"] <= 1000
+    assert last["epoch"] == 2 and np.isfinite(rows[-1]["disc_loss"])
+    assert json.loads((run / "config.json").read_text())["algorithm"] == "GAILfO"
+    again = experiment(dataset_path=str(expert_path), n_epochs=2, seed=3, results_dir=str(tmp_path), **TINY)
+    assert again["epoch"] == 2.0  # done: returns the last row without training
+
+
+def test_killed_run_resumes_from_its_last_checkpoint(expert_path, tmp_path):
+    args = [
+        sys.executable,
+        "-m",
+        "mushroom_loco.experiments.imitation",
+        "--dataset_path",
+        str(expert_path),
+        "--n_epochs",
+        "4",
+        "--checkpoint_every",
+        "1",
+        "--seed",
+        "0",
+        "--results_dir",
+        str(tmp_path),
+    ]
+    args += [f"--{key}={value}" for key, value in {**TINY, "n_steps_per_epoch": 2000}.items()]
+    env = dict(os.environ, MUJOCO_GL="egl")
+    process = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env)
+    state = tmp_path / "0" / "state.json"
+    deadline = time.time() + 120
+    while time.time() < deadline and not (state.exists() and json.loads(state.read_text())["epoch"] >= 1):
+        time.sleep(0.2)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    killed_at = json.loads(state.read_text())["epoch"]
+    assert 1 <= killed_at < 4 and not (tmp_path / "0" / "done").exists()
+    resumed = subprocess.run(args, capture_output=True, text=True, env=env, timeout=300)
+    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    assert f"resuming {tmp_path / '0'} after epoch" in resumed.stdout
+    rows = read_metrics(tmp_path / "0")
+    assert [row["epoch"] for row in rows] == [1.0, 2.0, 3.0, 4.0]
+    assert (tmp_path / "0" / "done").exists()
+
+
+def load_launcher():
+    spec = importlib.util.spec_from_file_location(
+        "a1_irl_launcher", ROOT / "launchers" / "a1_irl" / "launcher.py"
+    )
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_launcher_test_mode_builds_grid_and_slurm_scripts(tmp_path, capsys):
+    launcher = load_launcher().build_launcher("all", quick=False, base_dir=str(tmp_path), use_timestamp=False)
+    launcher.run(local=False, test=True)
+    printed = capsys.readouterr().out
+    scripts = sorted(tmp_path.rglob("slurm_*.sh"))
+    assert len(scripts) == 14 * 5 and printed.count("sbatch ") == 70  # 14 configurations × 5 seeds
+    text = "\n".join(script.read_text() for script in scripts)
+    assert "mushroom_loco/experiments/imitation.py" in text
+    assert "--env_name UnitreeA1.8dir_any_yaw.torque" in text and "--info_constraint 0.1" in text
+    assert "--n_steps_per_epoch 100000" in text and "--seed 4" in text
+    with pytest.raises(ValueError, match="unknown grid"):
+        load_launcher().grid("everything")
+
+
+def write_run(folder: Path, r_values, lengths):
+    folder.mkdir(parents=True)
+    lines = ["epoch,env_steps,R_deterministic,length_deterministic"]
+    lines += [f"{i + 1},{(i + 1) * 1000},{r},{n}" for i, (r, n) in enumerate(zip(r_values, lengths))]
+    (folder / "metrics.csv").write_text("\n".join(lines) + "\n")
+
+
+@pytest.fixture()
+def synthetic_results(tmp_path):
+    rng = np.random.default_rng(0)
+    for algo, level in (("GAILfO", 900.0), ("VAILfO", 600.0)):
+        for control in ("torque", "position"):
+            for seed in range(3):
+                r = level * (1 - np.exp(-np.arange(1, 11) / 3)) + rng.normal(0, 20, 10)
+                write_run(
+                    tmp_path / f"algorithm___{algo}" / f"control___{control}" / str(seed),
+                    r,
+                    np.full(10, 1000),
+                )
+    return tmp_path
+
+
+def test_seed_average_is_mean_with_95_percent_t_interval():
+    runs = [
+        {"epoch": np.arange(1, 4.0), "R": np.array(v, dtype=float)}
+        for v in ([1, 2, 3], [3, 4, 5], [5, 6, 10])
+    ]
+    x, mean, low, high = seed_average(runs, "R")
+    np.testing.assert_allclose(mean, [3, 4, 6])
+    half = stats.t.ppf(0.975, 2) * np.std([1, 3, 5], ddof=1) / np.sqrt(3)
+    assert high[0] - mean[0] == pytest.approx(half)
+    np.testing.assert_array_equal(x, [1, 2, 3])
+
+
+def test_plots_and_table_from_results_folders(synthetic_results, tmp_path):
+    figures = plot_grid_curves(synthetic_results, tmp_path / "plots")
+    names = sorted(p.name for p in figures)
+    assert names == [
+        "R_deterministic_by_algorithm.png",
+        "R_deterministic_by_configuration.png",
+        "R_deterministic_by_control.png",
+    ]
+    assert all(p.stat().st_size > 5000 for p in figures)
+    table = results_table(synthetic_results)
+    assert table.count("\n") == 2 + 4 and "algorithm___GAILfO/control___torque | 3 | 10 |" in table
+    results = load_results(synthetic_results)
+    finals = [run["R_deterministic"][-1] for run in results["algorithm___GAILfO/control___torque"].values()]
+    assert f"{np.mean(finals):.1f} ±" in table
+
+
+def test_missing_or_corrupt_results_give_clear_messages(tmp_path, capsys):
+    with pytest.raises(ResultsError, match="does not exist"):
+        load_results(tmp_path / "nope")
+    with pytest.raises(ResultsError, match="no metrics.csv"):
+        load_results(tmp_path)
+    bad = tmp_path / "cfg" / "0"
+    bad.mkdir(parents=True)
+    (bad / "metrics.csv").write_text("epoch,R_deterministic\n1,not-a-number\n")
+    with pytest.raises(ResultsError, match="not a readable metrics file"):
+        load_results(tmp_path)
+    assert plotting_main([str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error:") and "Traceback" not in err
