@@ -32,6 +32,7 @@ def save_dataset(dataset: TrajectoryDataset, path: str | os.PathLike[str]) -> Pa
     path = Path(path)
     arrays = _to_arrays(dataset)
     folder = path.parent if str(path.parent) else Path(".")
+    folder.mkdir(parents=True, exist_ok=True)
     fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "wb") as f:
