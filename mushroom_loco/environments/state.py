@@ -80,3 +80,10 @@ def as_index(indices: np.ndarray) -> slice | np.ndarray:
     if len(indices) and np.array_equal(indices, np.arange(indices[0], indices[0] + len(indices))):
         return slice(int(indices[0]), int(indices[0]) + len(indices))
     return indices
+
+
+def quat_to_matrix(quat: np.ndarray) -> np.ndarray:
+    """3×3 rotation matrix of a unit quaternion (w, x, y, z), via MuJoCo's own function."""
+    out = np.zeros(9)
+    mujoco.mju_quat2Mat(out, np.asarray(quat, dtype=float))
+    return out.reshape(3, 3)

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mushroom_loco.environments.state import quat_to_rpy
+from mushroom_loco.environments.state import quat_to_matrix, quat_to_rpy
 from mushroom_loco.expert_generation.body_model import rigid_body_model
 from mushroom_loco.expert_generation.gaits import Gait, GaitScheduler
 from mushroom_loco.expert_generation.leg_kinematics import inverse_kinematics
@@ -87,7 +87,7 @@ class LocomotionController:
         self._liftoff[lifted] = state.foot_positions[lifted]
         self._was_stance = in_stance.copy()
 
-        rot = _quat_matrix(state.base_quat)
+        rot = quat_to_matrix(state.base_quat)
         com = state.base_position + rot @ self._com_offset
         feet_rel = state.foot_positions - com
         if state.time + 1e-9 >= self._next_solve or self.config.stance_solver == "qp":
@@ -139,14 +139,3 @@ class LocomotionController:
         ref[:, 8] = yaw_rate
         ref[:, 9:11] = v_world
         return ref
-
-
-def _quat_matrix(quat: np.ndarray) -> np.ndarray:
-    w, x, y, z = quat
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )

@@ -16,7 +16,21 @@ from mushroom_loco.expert_generation.stance_qp import (
 from mushroom_loco.expert_generation.state import RobotState
 
 
-class MPCStance:
+class StanceForces:
+    """Common part: the solver, its timing, and the body state the QPs take."""
+
+    solver: ConvexMPC | SingleStepForceQP
+
+    @property
+    def last_solve_time(self) -> float:
+        return self.solver.stats.wall_time
+
+    @staticmethod
+    def body(rpy: np.ndarray, com: np.ndarray, state: RobotState) -> BodyState:
+        return BodyState(rpy, com, state.base_ang_vel, state.base_lin_vel)
+
+
+class MPCStance(StanceForces):
     """Ground forces from the convex MPC over the gait's contact schedule (fallback to the last
     plan if OSQP fails once, so a single bad solve does not drop the robot)."""
 
@@ -35,15 +49,10 @@ class MPCStance:
     ) -> np.ndarray:
         schedule = schedule.copy()
         schedule[0] = in_stance
-        body = BodyState(rpy, com, state.base_ang_vel, state.base_lin_vel)
-        return self.solver.solve(body, feet_rel, schedule, reference)
-
-    @property
-    def last_solve_time(self) -> float:
-        return self.solver.stats.wall_time
+        return self.solver.solve(self.body(rpy, com, state), feet_rel, schedule, reference)
 
 
-class SingleStepStance:
+class SingleStepStance(StanceForces):
     """The thesis expert's stance controller: PD on the body pose to a desired wrench, one QP."""
 
     def __init__(self, params: RobotParams) -> None:
@@ -61,13 +70,8 @@ class SingleStepStance:
         schedule: np.ndarray,
         in_stance: np.ndarray,
     ) -> np.ndarray:
-        body = BodyState(rpy, com, state.base_ang_vel, state.base_lin_vel)
         desired = BodyState.from_vector(reference[0])
-        return self.solver.solve(body, desired, feet_rel, in_stance)
-
-    @property
-    def last_solve_time(self) -> float:
-        return self.solver.stats.wall_time
+        return self.solver.solve(self.body(rpy, com, state), desired, feet_rel, in_stance)
 
 
 def make_stance_solver(kind: str, mass: float, inertia: np.ndarray, config) -> MPCStance | SingleStepStance:

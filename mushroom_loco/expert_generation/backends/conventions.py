@@ -26,6 +26,7 @@ from types import ModuleType
 import numpy as np
 
 from mushroom_loco.datasets.quaternion import quat_conjugate, quat_multiply, wxyz_to_xyzw, xyzw_to_wxyz
+from mushroom_loco.environments.state import quat_to_matrix
 from mushroom_loco.robots import RobotSpec
 
 # Our spec's joint kind -> the A1 URDF's (pybullet_data / Unitree a1_description).
@@ -44,15 +45,9 @@ def a1_urdf_foot_link(spec_foot: str) -> str:
 
 
 def quat_wxyz_to_matrix(q: np.ndarray) -> np.ndarray:
-    """Rotation matrix of a unit quaternion (w, x, y, z)."""
-    w, x, y, z = np.asarray(q, dtype=float) / np.linalg.norm(q)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    """Rotation matrix of a quaternion (w, x, y, z), normalized first."""
+    q = np.asarray(q, dtype=float)
+    return quat_to_matrix(q / np.linalg.norm(q))
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ import numpy as np
 from mushroom_loco.datasets.quaternion import quat_multiply, yaw_quaternion
 from mushroom_loco.environments.control import TorqueControl
 from mushroom_loco.environments.model import build_model
+from mushroom_loco.environments.state import quat_to_matrix
 from mushroom_loco.expert_generation.state import RobotState, SimulatorBackend
 from mushroom_loco.robots import RobotSpec
 
@@ -41,8 +42,7 @@ class MuJoCoBackend(SimulatorBackend):
 
     def read(self) -> RobotState:
         model, data = self.model, self.data
-        rot = np.zeros(9)
-        mujoco.mju_quat2Mat(rot, data.qpos[3:7])
+        rot = quat_to_matrix(data.qpos[3:7])
         jacobians = np.empty((len(self._site_ids), 3, len(self._dofs)))
         for k, site in enumerate(self._site_ids):
             mujoco.mj_jacSite(model, data, self._jac, None, site)
@@ -53,7 +53,7 @@ class MuJoCoBackend(SimulatorBackend):
             base_position=data.qpos[0:3].copy(),
             base_quat=data.qpos[3:7].copy(),
             base_lin_vel=data.qvel[0:3].copy(),
-            base_ang_vel=rot.reshape(3, 3) @ data.qvel[3:6],
+            base_ang_vel=rot @ data.qvel[3:6],
             joint_pos=data.qpos[self._qadr].copy(),
             joint_vel=data.qvel[self._dofs].copy(),
             foot_positions=data.site_xpos[self._site_ids].copy(),
