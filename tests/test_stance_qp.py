@@ -11,19 +11,15 @@ import warnings
 import numpy as np
 import pytest
 
-from mushroom_loco.expert_generation.stance_qp import (
-    BodyState,
+from mushroom_loco.expert_generation.convex_mpc import (
     ConvexMPC,
     ConvexMPCConfig,
-    RobotParams,
-    SingleStepForceQP,
-    StanceQPError,
     condense,
     continuous_dynamics,
     discretize,
-    rot_z,
-    skew,
 )
+from mushroom_loco.expert_generation.force_qp import SingleStepForceQP
+from mushroom_loco.expert_generation.stance_qp import BodyState, RobotParams, StanceQPError, rot_z, skew
 
 MASS = 12.45
 INERTIA = np.diag([0.0159, 0.0378, 0.0457])

@@ -5,14 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from mushroom_loco.expert_generation.stance_qp import (
-    BodyState,
-    ConvexMPC,
-    ConvexMPCConfig,
-    RobotParams,
-    SingleStepForceQP,
-    SingleStepQPConfig,
-)
+from mushroom_loco.expert_generation.convex_mpc import ConvexMPC, ConvexMPCConfig
+from mushroom_loco.expert_generation.force_qp import SingleStepForceQP, SingleStepQPConfig
+from mushroom_loco.expert_generation.stance_qp import BodyState, RobotParams
 from mushroom_loco.expert_generation.state import RobotState
 
 
