@@ -6,7 +6,8 @@ A1, evaluated every epoch with the thesis's metrics, checkpointed and resumable.
 
 Writes ``results_dir/<seed>/``: ``config.json``, ``metrics.csv`` (one row per epoch),
 TensorBoard events in ``tensorboard/``, ``agent_epoch_<E>.msh`` every ``checkpoint_every``
-epochs, ``agent_best.msh`` (best deterministic R), ``state.json`` (where to resume) and ``done``.
+epochs, ``agent_best.msh`` (best deterministic R, see ``best.json``), ``state.json`` (where to resume)
+and ``done``.
 """
 
 import csv
@@ -92,12 +93,7 @@ def experiment(
     algo = ALGORITHMS[algorithm]
     demos = Demonstrations.from_trajectories(dataset, env.obs_from_state, with_actions=not algo.state_only)
 
-    state = _read_json(run_dir / "state.json") or {
-        "epoch": 0,
-        "env_steps": 0,
-        "wall_time": 0.0,
-        "best_R": -1.0,
-    }
+    state = _read_json(run_dir / "state.json") or {"epoch": 0, "env_steps": 0, "wall_time": 0.0}
     if state["epoch"] > 0:
         agent = algo.load(run_dir / f"agent_epoch_{state['epoch']}.msh", demonstrations=demos)
         print(f"resuming {run_dir} after epoch {state['epoch']}")
@@ -149,9 +145,10 @@ def experiment(
         for key, value in row.items():
             writer.add_scalar(key, value, state["env_steps"])
         writer.flush()
-        if row["R_deterministic"] > state["best_R"]:
-            state["best_R"] = row["R_deterministic"]
+        best = _read_json(run_dir / "best.json") or {"R_deterministic": -1.0}
+        if row["R_deterministic"] > best["R_deterministic"]:
             agent.save(run_dir / "agent_best.msh")
+            _write_json(run_dir / "best.json", {"epoch": epoch, "R_deterministic": row["R_deterministic"]})
         if epoch % checkpoint_every == 0 or epoch == n_epochs:
             agent.save(run_dir / f"agent_epoch_{epoch}.msh")
             state["epoch"] = epoch
@@ -172,6 +169,8 @@ def _demonstrations(
     robot_env = LocoEnv.make(env_name)
     if dataset_path:
         return load_dataset(dataset_path, robot=robot_env.robot)
+    if (run_dir / "expert.npz").exists():  # generated before a restart
+        return load_dataset(run_dir / "expert.npz", robot=robot_env.robot)
     task = env_name.split(".")[1]
     directions = (0.0,) if task == "straight" else EIGHT_DIRECTIONS
     dataset, _ = generate(

@@ -1,8 +1,9 @@
 """Stance-leg ground-reaction-force solvers for the quadruped expert controller: the shared
 pieces (body state, robot constants, friction constraints, the fixed-pattern OSQP wrapper).
 
-Two solvers (in ``convex_mpc`` and ``force_qp``) turn a body state, the feet and a contact pattern into the forces the stance feet
-push on the ground with (the controller maps them to torques with tau = -J^T f):
+Two solvers (in ``convex_mpc`` and ``force_qp``) turn a body state, the feet and a contact
+pattern into the forces the stance feet push on the ground with (the controller maps them to
+torques with tau = -J^T f):
 
 * ``ConvexMPC`` -- MIT-style convex MPC on a single rigid body (Di Carlo et al. 2018), condensed
   into one QP over the horizon's forces.
