@@ -242,3 +242,19 @@ def test_env_reward_fraction_mixes_rewards(fraction):
         assert np.all(imitation >= 0.0)  # −log(1 − D) is never negative
         assert imitation.mean() == pytest.approx(agent.fit_log[0]["imitation_reward"], rel=1e-5)
     assert agent.fit_log[0]["env_reward"] == pytest.approx(env_rewards[0].mean())
+
+
+def test_fast_sampling_draws_the_numbers_mushroom_draws():
+    env = PointMass(seed=0)
+    agent = GAILfO(
+        env.info,
+        expert_demos(env, 1),
+        PolicyOptimizerConfig(kind="ppo", std_0=0.3, **SMALL_POLICY),
+        DiscriminatorConfig(**SMALL_DISC),
+    )
+    states = np.random.default_rng(0).uniform(-1, 1, size=(5, 4))
+    for batch in (states, states[0]):
+        torch.manual_seed(7)
+        reference = agent.optimizer.policy.draw_action(batch)
+        torch.manual_seed(7)
+        np.testing.assert_array_equal(agent.draw_action(batch), reference)

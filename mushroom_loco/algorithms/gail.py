@@ -36,6 +36,7 @@ from mushroom_loco.algorithms.policy_optimizers import (
     load_policy_optimizer_state,
     mean_action,
     policy_optimizer_state,
+    sample_gaussian_policy,
 )
 
 AGENT_CLASSES: dict[str, type[AdversarialImitation]] = {}
@@ -106,7 +107,9 @@ class AdversarialImitation(Agent):
     def draw_action(self, state: np.ndarray) -> np.ndarray:
         if self.deterministic:
             return mean_action(self.optimizer, state)
-        return self.optimizer.draw_action(state)
+        state = np.asarray(state)
+        actions = sample_gaussian_policy(self.optimizer.policy, np.atleast_2d(state))
+        return actions[0] if state.ndim == 1 else actions
 
     def episode_start(self) -> None:
         self.optimizer.episode_start()

@@ -141,3 +141,14 @@ def mean_action(agent: Agent, obs: np.ndarray) -> np.ndarray:
     """The policy's mean action (deterministic evaluation), batched or single."""
     with torch.no_grad():
         return np.asarray(agent.policy._mu(np.asarray(obs, dtype=np.float32)))
+
+
+@torch.no_grad()
+def sample_gaussian_policy(policy: GaussianTorchPolicy, states: np.ndarray) -> np.ndarray:
+    """μ(s) + σ ⊙ ε for a batch (N, obs_dim): the numbers mushroom-rl's
+    ``GaussianTorchPolicy.draw_action`` draws (it samples ε ~ N(0, I) of the same shape from
+    torch's generator and applies the diagonal Cholesky factor), without building a
+    MultivariateNormal per call."""
+    mean = policy._mu(torch.as_tensor(states, dtype=torch.float32), output_tensor=True)
+    eps = torch.empty_like(mean).normal_()
+    return (mean + torch.exp(policy._log_sigma) * eps).numpy()

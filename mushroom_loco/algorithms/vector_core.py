@@ -10,11 +10,11 @@ from collections import defaultdict
 from collections.abc import Callable
 
 import numpy as np
-import torch
 from mushroom_rl.core import Agent
 from mushroom_rl.policy import GaussianTorchPolicy
 from tqdm import tqdm
 
+from mushroom_loco.algorithms.policy_optimizers import sample_gaussian_policy
 from mushroom_loco.environments.vector import BatchedLocoEnv
 
 
@@ -81,16 +81,6 @@ def draw_actions(agent, states: np.ndarray, act_dim: int) -> np.ndarray:
     if len(states) == 1 and actions.shape == (act_dim,):
         return actions[None]
     return np.stack([np.asarray(agent.draw_action(s)) for s in states])
-
-
-@torch.no_grad()
-def sample_gaussian_policy(policy: GaussianTorchPolicy, states: np.ndarray) -> np.ndarray:
-    """μ(s) + σ ⊙ ε: the numbers mushroom-rl's ``GaussianTorchPolicy.draw_action`` draws (it
-    samples ε ~ N(0, I) of the same shape from torch's generator and applies the diagonal
-    Cholesky factor), without building a MultivariateNormal per call."""
-    mean = policy._mu(torch.as_tensor(states, dtype=torch.float32), output_tensor=True)
-    eps = torch.empty_like(mean).normal_()
-    return (mean + torch.exp(policy._log_sigma) * eps).numpy()
 
 
 class VectorCore:
