@@ -192,3 +192,15 @@ def test_missing_or_corrupt_results_give_clear_messages(tmp_path, capsys):
     assert plotting_main([str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error:") and "Traceback" not in err
+
+
+def test_same_seed_gives_identical_curves(expert_path, tmp_path):
+    runs = []
+    for name in ("a", "b"):
+        experiment(
+            dataset_path=str(expert_path), n_epochs=2, seed=1, results_dir=str(tmp_path / name), **TINY
+        )
+        runs.append(read_metrics(tmp_path / name / "1"))
+    for row_a, row_b in zip(*runs):
+        row_a.pop("wall_time"), row_b.pop("wall_time")
+        assert row_a == row_b
