@@ -204,3 +204,15 @@ def test_same_seed_gives_identical_curves(expert_path, tmp_path):
     for row_a, row_b in zip(*runs):
         row_a.pop("wall_time"), row_b.pop("wall_time")
         assert row_a == row_b
+
+
+def test_state_action_imitation_refuses_actions_of_another_control_mode(expert_path, tmp_path):
+    with pytest.raises(ValueError, match="'torque' actions"):
+        experiment(
+            env_name="UnitreeA1.straight.position",
+            algorithm="GAIL",
+            dataset_path=str(expert_path),
+            n_epochs=1,
+            results_dir=str(tmp_path),
+            **TINY,
+        )

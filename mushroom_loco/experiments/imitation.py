@@ -91,6 +91,11 @@ def experiment(
     )
     env, core_env = _make_envs(env_name, dataset, n_envs, seed)
     algo = ALGORITHMS[algorithm]
+    if not algo.state_only and dataset.action_mode != env.control.name:
+        raise ValueError(
+            f"{algorithm} imitates actions, but the demonstrations hold {dataset.action_mode!r} actions and "
+            f"{env_name} is controlled by {env.control.name!r}; use the fO variant or matching data"
+        )
     demos = Demonstrations.from_trajectories(dataset, env.obs_from_state, with_actions=not algo.state_only)
 
     state = _read_json(run_dir / "state.json") or {"epoch": 0, "env_steps": 0, "wall_time": 0.0}
