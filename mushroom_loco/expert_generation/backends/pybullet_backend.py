@@ -5,10 +5,12 @@ Torque control at 1 kHz by default. Everything reported crosses the PyBullet bor
 frames), so ``read()`` and ``mujoco_state()`` are in our MuJoCo convention.
 
 Physics choices: URDF inertias are used as written (``URDF_USE_INERTIA_FROM_FILE``; PyBullet
-otherwise recomputes them from the collision boxes); URDF joints have no damping or friction
-(our MJCF has damping 1/2 N·m·s/rad, frictionloss 0.2, armature 0.01), and PyBullet's default
-link damping (0.04) is left as is; foot lateral friction ``foot_friction`` (0.8, our MJCF's foot
-friction) against the plane's 1.0, which PyBullet multiplies into 0.8; no spinning/rolling friction.
+otherwise recomputes them from the collision boxes); URDF joints have no damping or friction, so
+our MJCF's motor damping (``joint_damping``: 1 abduction, 2 hip/knee N·m·s/rad) is applied as a
+torque −d q̇ every step (without it the trot bounces off the ground within a second; frictionloss
+0.2 and armature 0.01 are not modelled); PyBullet's default link damping (0.04) is left as is;
+foot lateral friction ``foot_friction`` (0.8, our MJCF's foot friction) against the plane's 1.0,
+which PyBullet multiplies into 0.8; no spinning/rolling friction.
 """
 
 from __future__ import annotations
