@@ -39,14 +39,15 @@ class TransitionBuffer:
             self.info[key].append(np.asarray(value))
         self.size += 1
 
-    def to_dataset(self, worlds: np.ndarray | None = None) -> tuple[list, dict]:
+    def to_dataset(self) -> tuple[list, dict]:
         """mushroom-rl dataset and info lists, world 0's segment first; segment ends marked last."""
         t = self.size
-        worlds = np.arange(self.states.shape[1]) if worlds is None else worlds
         last = self.last[:t].copy()
         last[t - 1] = True
         dataset = []
-        for i in worlds:  # copies: the buffer is reused after the fit, an agent may keep the dataset
+        for i in range(
+            self.states.shape[1]
+        ):  # copies: the buffer is reused after the fit, an agent may keep the dataset
             dataset.extend(
                 zip(
                     self.states[:t, i].copy(),
@@ -57,7 +58,7 @@ class TransitionBuffer:
                     last[:, i].copy(),
                 )
             )
-        info = {key: np.stack(values)[:, worlds].T.reshape(-1).tolist() for key, values in self.info.items()}
+        info = {key: np.stack(values).T.reshape(-1).tolist() for key, values in self.info.items()}
         return dataset, info
 
     def clear(self) -> None:

@@ -55,9 +55,6 @@ def get_gait(name: str) -> Gait:
     return GAITS.get(name)
 
 
-STANCE, SWING = True, False
-
-
 class GaitScheduler:
     """Tracks each leg's phase and contact state over time."""
 
