@@ -13,7 +13,9 @@ from mushroom_loco.datasets.quaternion import quat_multiply
 from mushroom_loco.environments import (
     A1_TASKS,
     EIGHT_DIRECTIONS,
+    THESIS_FALL_LIMITS,
     ActionError,
+    FallLimits,
     InitialState,
     LocoEnv,
     UnitreeA1,
@@ -109,28 +111,97 @@ def test_tipping_30_degrees_is_absorbing():
     assert not absorbing
 
 
-def test_height_drop_is_absorbing():
+def test_lying_robot_is_absorbing_and_standing_robot_is_not():
+    """Regression (issue 10): the thesis's "-0.24" is LocoMuJoCo's trunk_tz slide coordinate
+    (zero at 0.43 m), an absolute trunk height of 0.19 m; read as a 0.24 m drop below the start
+    it let a robot lying level on its belly (trunk at ~0.1 m) live for a whole episode."""
     env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    assert env.fall_check.limits == THESIS_FALL_LIMITS
+    assert THESIS_FALL_LIMITS.min_base_height == pytest.approx(0.43 - 0.24)
+    lying = env.robot.default_qpos.copy()
+    lying[2] = 0.10
+    assert env.fall_check(lying)
+    env.reset(InitialState(lying, np.zeros(env.model.nv)))
+    _, _, absorbing, _ = env.step(np.zeros(12))
+    assert absorbing
     env.reset()
-    qpos = env.data.qpos.copy()
-    start = qpos[2]
-    qpos[2] -= 0.25
-    assert env.fall_check(qpos, start)
-    qpos[2] += 0.02
-    assert not env.fall_check(qpos, start)
+    assert not env.fall_check(env.data.qpos)
+    for _ in range(20):  # the default pose under zero torque sags but is not yet a fall
+        _, _, absorbing, _ = env.step(np.zeros(12))
+        assert not absorbing
+
+
+@pytest.mark.parametrize("axis", [0, 1])
+def test_roll_and_pitch_just_inside_and_outside_the_limits(axis):
+    env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    limit = (THESIS_FALL_LIMITS.max_roll, THESIS_FALL_LIMITS.max_pitch)[axis]
+    for sign in (1.0, -1.0):
+        inside = tilted_qpos(env, axis, sign * (limit - 1e-4))
+        outside = tilted_qpos(env, axis, sign * (limit + 1e-4))
+        assert abs(quat_to_rpy(inside[3:7])[axis]) < limit < abs(quat_to_rpy(outside[3:7])[axis])
+        assert not env.fall_check(inside)
+        assert env.fall_check(outside)
+
+
+def test_height_just_above_and_below_the_limit():
+    env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    qpos = env.robot.default_qpos.copy()
+    qpos[2] = THESIS_FALL_LIMITS.min_base_height + 1e-6
+    assert not env.fall_check(qpos)
+    qpos[2] = THESIS_FALL_LIMITS.min_base_height - 1e-6
+    assert env.fall_check(qpos)
+
+
+def test_nan_state_is_a_fall():
+    env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    for index in (2, 4):  # height, quaternion
+        qpos = env.robot.default_qpos.copy()
+        qpos[index] = np.nan
+        assert env.fall_check(qpos)
+        assert env.fall_check(qpos[None])[0]
+
+
+def test_bad_fall_limits_raise():
+    with pytest.raises(ValueError, match="max_roll"):
+        FallLimits(max_roll=-0.1, max_pitch=0.2, min_base_height=0.19)
+    with pytest.raises(ValueError, match="min_base_height"):
+        FallLimits(max_roll=0.1, max_pitch=0.2, min_base_height=np.nan)
+
+
+def tilted_qpos(env, axis, angle):
+    qpos = env.robot.default_qpos.copy()
+    rotation = np.zeros(4)
+    rotation[0], rotation[1 + axis] = np.cos(angle / 2), np.sin(angle / 2)
+    qpos[3:7] = quat_multiply(rotation, qpos[3:7])
+    return qpos
+
+
+def fall_check_cases(env, n=300):
+    """Random and boundary states: heights around the limit, tilts around both limits, a lying pose."""
+    rng = np.random.default_rng(0)
+    qpos = np.tile(env.robot.default_qpos, (n, 1))
+    qpos[:, 2] = rng.uniform(0.05, 0.35, n)
+    quat = rng.normal(size=(n, 4)) * [1.0, 0.15, 0.15, 1.0]
+    qpos[:, 3:7] = quat / np.linalg.norm(quat, axis=1, keepdims=True)
+    tilt_limits = (THESIS_FALL_LIMITS.max_roll, THESIS_FALL_LIMITS.max_pitch)
+    boundary = [
+        tilted_qpos(env, axis, sign * (limit + delta))
+        for axis, limit in enumerate(tilt_limits)
+        for sign in (1, -1)
+        for delta in (-1e-4, 1e-4)
+    ]
+    lying = env.robot.default_qpos.copy()
+    lying[2] = 0.1
+    return np.vstack([qpos, boundary, lying[None]])
 
 
 def test_batched_fall_check_agrees_with_single():
     env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
-    rng = np.random.default_rng(0)
-    qpos = np.tile(env.robot.default_qpos, (200, 1))
-    qpos[:, 2] += rng.uniform(-0.3, 0.05, 200)
-    quat = rng.normal(size=(200, 4)) * [1.0, 0.15, 0.15, 1.0]
-    qpos[:, 3:7] = quat / np.linalg.norm(quat, axis=1, keepdims=True)
-    batched = env.fall_check(qpos, 0.27)
-    single = [env.fall_check(q, 0.27) for q in qpos]
+    qpos = fall_check_cases(env)
+    batched = env.fall_check(qpos)
+    single = [env.fall_check(q) for q in qpos]
     np.testing.assert_array_equal(batched, single)
-    assert 20 < batched.sum() < 180  # both outcomes occur
+    assert 50 < batched.sum() < len(qpos) - 50  # both outcomes occur
 
 
 def rollout(seed, task="8dir_any_yaw", n=60):
@@ -225,3 +296,25 @@ def test_render_and_mp4(tmp_path):
     path = write_video(tmp_path / "clip.mp4", frames, fps=25)
     assert path.stat().st_size > 1000
     assert not list(tmp_path.glob(".*tmp*"))
+
+
+def test_thesis_expert_data_never_falls_and_its_coordinates_agree_with_ours():
+    """LocoMuJoCo's A1 MPC data (the thesis's expert, tests/data/README.md) in our coordinates:
+    trunk height = 0.43 + trunk_tz, orientation = the hinge chain list (x), tilt (y), rotation (z).
+    No state of it is a fall, and its heights sit above 0.19 m, where the thesis limit lies."""
+    from pathlib import Path
+
+    from scipy.spatial.transform import Rotation
+
+    data = np.load(Path(__file__).parent / "data" / "locomujoco_a1_walk_straight.npz", allow_pickle=False)
+    env = LocoEnv.make("UnitreeA1.straight.torque")
+    qpos = np.zeros((len(data["q_trunk_tz"]), env.model.nq))
+    qpos[:, 0], qpos[:, 1], qpos[:, 2] = data["q_trunk_tx"], data["q_trunk_ty"], 0.43 + data["q_trunk_tz"]
+    euler = np.stack([data["q_trunk_list"], data["q_trunk_tilt"], data["q_trunk_rotation"]], axis=1)
+    qpos[:, 3:7] = Rotation.from_euler("XYZ", euler).as_quat(scalar_first=True)
+    for name, index in zip(env.robot.joint_names, env.layout.joint_pos):
+        qpos[:, index] = data[f"q_{name}"]
+    assert 0.21 < qpos[:, 2].min() and qpos[:, 2].max() < 0.29
+    assert not env.fall_check(qpos).any()
+    rpy = quat_to_rpy(qpos[:, 3:7])  # our roll/pitch match its list/tilt at this small yaw
+    np.testing.assert_allclose(rpy[:, :2], euler[:, :2], atol=1e-3)

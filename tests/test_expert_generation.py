@@ -151,9 +151,8 @@ def test_raw_500hz_records_have_consistent_velocities():
 def test_kinematic_replay_in_unitree_a1_never_absorbs(small_dataset):
     _, dataset, _ = small_dataset
     env = LocoEnv.make("UnitreeA1.8dir.torque")
-    for rows in dataset.trajectory_slices():
-        start = dataset.qpos[rows.start, 2]
-        assert not any(env.fall_check(q, start) for q in dataset.qpos[rows])
+    assert not env.fall_check(dataset.qpos).any()
+    assert dataset.qpos[:, 2].min() > env.fall_check.limits.min_base_height + 0.05
 
 
 def test_same_seed_gives_identical_file(tmp_path):

@@ -11,7 +11,7 @@ from mushroom_rl.utils.value_functions import compute_gae
 from mushroom_loco.algorithms import GAIL, VAIL, Demonstrations, DiscriminatorConfig, GAILfO, VAILfO
 from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig, build_policy_optimizer
 from mushroom_loco.algorithms.vector_core import VectorCore
-from mushroom_loco.environments import ActionError, LocoEnv
+from mushroom_loco.environments import ActionError, InitialState, LocoEnv
 from mushroom_loco.environments.vector import BatchedLocoEnv
 
 ENV = "UnitreeA1.8dir_any_yaw.torque"
@@ -165,3 +165,27 @@ def test_vector_core_runs_each_agent(algo):
     )
     VectorCore(agent, batched).learn(n_steps=240, n_steps_per_fit=80, quiet=True)
     assert agent.n_fits == 3 and np.isfinite(agent.fit_log[-1]["disc_loss"])
+
+
+def test_batched_env_falls_where_single_env_falls():
+    """Issue 10's cases (lying level, tilts just inside/outside the limits, standing) give the
+    same absorbing flags after one step in the batched env as in the single env."""
+    single = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    lying = single.robot.default_qpos.copy()
+    lying[2] = 0.10
+    cases = [lying, single.robot.default_qpos.copy()]
+    for axis, limit in ((1, 0.2793), (2, 0.192)):
+        for angle in (limit - 0.01, limit + 0.01, -limit - 0.01):
+            qpos = single.robot.default_qpos.copy()
+            qpos[3], qpos[3 + axis] = np.cos(angle / 2), np.sin(angle / 2)
+            cases.append(qpos)
+    states = [InitialState(q, np.zeros(single.model.nv)) for q in cases]
+    batched = BatchedLocoEnv("UnitreeA1.straight.torque", len(states), seed=0)
+    batched.reset(states=states)
+    _, _, absorbing, _ = batched.step(np.zeros((len(states), 12)))
+    expected = []
+    for state in states:
+        single.reset(state)
+        expected.append(single.step(np.zeros(12))[2])
+    np.testing.assert_array_equal(absorbing, expected)
+    np.testing.assert_array_equal(absorbing, [True, False, False, True, True, False, True, True])

@@ -7,8 +7,8 @@ from mushroom_loco.environments.initial_state import DatasetStates, DefaultPose,
 from mushroom_loco.environments.observation import DEFAULT_PARTS, Observation
 from mushroom_loco.environments.registry import ENVIRONMENTS, UnknownEnvironmentError
 from mushroom_loco.environments.rewards import Reward
-from mushroom_loco.environments.termination import FallCheck
-from mushroom_loco.environments.unitree_a1 import A1_TASKS, UnitreeA1
+from mushroom_loco.environments.termination import FallCheck, FallLimits
+from mushroom_loco.environments.unitree_a1 import A1_TASKS, THESIS_FALL_LIMITS, UnitreeA1
 
 __all__ = [
     "A1_TASKS",
@@ -21,11 +21,13 @@ __all__ = [
     "EIGHT_DIRECTIONS",
     "ENVIRONMENTS",
     "FallCheck",
+    "FallLimits",
     "InitialState",
     "LocoEnv",
     "Observation",
     "PositionControl",
     "Reward",
+    "THESIS_FALL_LIMITS",
     "TorqueControl",
     "UnitreeA1",
     "UnknownEnvironmentError",

@@ -20,7 +20,7 @@ from mushroom_loco.environments.registry import ENVIRONMENTS, parse_env_name
 from mushroom_loco.environments.rendering import OffscreenRenderer
 from mushroom_loco.environments.rewards import Reward, StepContext, velocity_tracking_metric
 from mushroom_loco.environments.state import StateLayout, as_index
-from mushroom_loco.environments.termination import FallCheck
+from mushroom_loco.environments.termination import FallCheck, FallLimits
 from mushroom_loco.robots import RobotSpec
 
 
@@ -35,9 +35,9 @@ class LocoEnv(Environment):
         robot (RobotSpec): the robot's facts (MJCF, joints, limits);
         control (ControlMode): maps actions in [-1, 1] to actuator commands;
         goal (DirectionSpeedGoal): draws the episode's goal, gives the target velocity;
+        fall_limits (FallLimits): roll, pitch and absolute base-height limits of the fall check;
         initial_state (DefaultPose | DatasetStates, None): start-state distribution (default pose);
         reward (Reward, None): environment reward terms (none: the thesis's MDP\\R);
-        fall_check (dict, None): keyword arguments of ``FallCheck`` (thesis limits by default);
         observation_parts (tuple): names of the observation parts, see ``observation.py``;
         timestep (float, 0.001): physics step in s (1 kHz as in the thesis);
         n_substeps (int, 10): physics steps per control step (100 Hz control);
@@ -51,9 +51,9 @@ class LocoEnv(Environment):
         robot: RobotSpec,
         control: ControlMode,
         goal: DirectionSpeedGoal,
+        fall_limits: FallLimits,
         initial_state=None,
         reward: Reward | None = None,
-        fall_check: dict | None = None,
         observation_parts: tuple[str, ...] = DEFAULT_PARTS,
         timestep: float = 0.001,
         n_substeps: int = 10,
@@ -74,7 +74,7 @@ class LocoEnv(Environment):
 
         self.layout = StateLayout.from_model(self._model, robot)
         self.observation = Observation(self.layout, goal.dim, observation_parts)
-        self.fall_check = FallCheck(self.layout, **(fall_check or {}))
+        self.fall_check = FallCheck(self.layout, fall_limits)
         self.initial_state = (
             initial_state if initial_state is not None else DefaultPose(robot.default_qpos, self._model.nv)
         )
@@ -85,10 +85,8 @@ class LocoEnv(Environment):
         self._rng = np.random.default_rng(seed)
         self._goal = goal.goals[0]  # until the first reset draws one
         self._target_velocity = goal.target_velocity(self._goal)
-        self._start_height = float(robot.default_base_height)
         self._action_shape = (robot.n_joints,)
         self._base_vel_xy = as_index(self.layout.base_lin_vel[:2])
-        self._base_z = int(self.layout.base_pos[2])
 
         obs_low = np.full(self.observation.dim, -np.inf)
         obs_high = np.full(self.observation.dim, np.inf)
@@ -126,16 +124,13 @@ class LocoEnv(Environment):
         mujoco.mj_forward(self._model, self._data)
         self._goal = state.goal
         self._target_velocity = self.goal_space.target_velocity(self._goal)
-        self._start_height = float(state.qpos[self._base_z])
         return self.observation(self._data.qpos, self._data.qvel, self._goal)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, dict]:
         action = self.check_action(action)
         self._data.ctrl[:] = self.control.ctrl(action)
         mujoco.mj_step(self._model, self._data, nstep=self._n_substeps)
-        return self.outcome(
-            self._data.qpos, self._data.qvel, action, self._goal, self._target_velocity, self._start_height
-        )
+        return self.outcome(self._data.qpos, self._data.qvel, action, self._goal, self._target_velocity)
 
     # the pieces a batched env shares: each works on one state or on arrays of states --------
     def draw_episode_start(self, rng: np.random.Generator, state: InitialState | None = None) -> InitialState:
@@ -162,11 +157,10 @@ class LocoEnv(Environment):
         action: np.ndarray,
         goal: np.ndarray,
         target_velocity: np.ndarray,
-        start_height: float | np.ndarray,
     ) -> tuple:
         """(obs, reward, absorbing, info) after a control step, for one state or a batch."""
         obs = self.observation(qpos, qvel, goal)
-        absorbing = self.fall_check(qpos, start_height)
+        absorbing = self.fall_check(qpos)
         base_velocity = qvel[..., self._base_vel_xy]
         info = {"tracking_reward": velocity_tracking_metric(target_velocity, base_velocity)}
         reward = np.zeros(qpos.shape[:-1]) if qpos.ndim > 1 else 0.0

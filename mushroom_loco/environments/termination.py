@@ -2,41 +2,54 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from mushroom_loco.environments.state import StateLayout, as_index, quat_to_rpy, roll_pitch
 
 
-class FallCheck:
-    """Fallen when |roll| or |pitch| exceed their limits or the base drops too far below its
-    height at reset. Thesis defaults (seed 002, 4.3): 16°, 11°, 0.24 m, set from the expert
-    data's extremes plus a margin."""
+@dataclass(frozen=True)
+class FallLimits:
+    """Where a fall begins: the base tilts past a limit or sinks below an absolute height."""
 
-    def __init__(
-        self,
-        layout: StateLayout,
-        max_roll: float = 0.2793,
-        max_pitch: float = 0.192,
-        max_height_drop: float = 0.24,
-    ) -> None:
+    max_roll: float  # rad, |roll| above this is a fall
+    max_pitch: float  # rad, |pitch| above this is a fall
+    min_base_height: float  # m, world z of the base origin below this is a fall
+
+    def __post_init__(self) -> None:
+        values = (self.max_roll, self.max_pitch, self.min_base_height)
+        if not all(np.isfinite(values)) or self.max_roll <= 0 or self.max_pitch <= 0:
+            raise ValueError(
+                f"FallLimits needs positive finite max_roll and max_pitch (rad) and a finite "
+                f"min_base_height (m), got {self}"
+            )
+
+
+class FallCheck:
+    """Fallen when |roll| or |pitch| exceed their limits or the base origin is below
+    ``min_base_height`` (world z). A NaN state counts as fallen."""
+
+    def __init__(self, layout: StateLayout, limits: FallLimits) -> None:
         self._quat = as_index(layout.base_quat)
         self._z = int(layout.base_pos[2])
-        self.max_roll = max_roll
-        self.max_pitch = max_pitch
-        self.max_height_drop = max_height_drop
+        self.limits = limits
 
-    def __call__(self, qpos: np.ndarray, start_height: float | np.ndarray) -> bool | np.ndarray:
+    def __call__(self, qpos: np.ndarray) -> bool | np.ndarray:
         """Fallen? For one state (qpos (nq,), a bool) or a batch (qpos (N, nq), a bool array)."""
+        limits = self.limits
         if qpos.ndim == 1:  # the single-env hot path: scalar maths
             roll, pitch = roll_pitch(qpos[self._quat])
-            return bool(
-                abs(roll) > self.max_roll
-                or abs(pitch) > self.max_pitch
-                or not qpos[self._z] >= start_height - self.max_height_drop  # NaN height falls too
+            upright = (
+                abs(roll) <= limits.max_roll
+                and abs(pitch) <= limits.max_pitch
+                and qpos[self._z] >= limits.min_base_height
             )
+            return not upright  # written as "not upright" so that NaN anywhere falls
         rpy = quat_to_rpy(qpos[:, self._quat])
-        return (
-            (np.abs(rpy[:, 0]) > self.max_roll)
-            | (np.abs(rpy[:, 1]) > self.max_pitch)
-            | ~(qpos[:, self._z] >= np.asarray(start_height) - self.max_height_drop)
+        upright = (
+            (np.abs(rpy[:, 0]) <= limits.max_roll)
+            & (np.abs(rpy[:, 1]) <= limits.max_pitch)
+            & (qpos[:, self._z] >= limits.min_base_height)
         )
+        return ~upright

@@ -1,6 +1,6 @@
 """Unitree A1 as in the thesis (seed 002, chapter 4): 1 kHz physics, 100 Hz control, torque
 (±34 N·m) or PD position control (kp 100), the walking-direction goal, fall check at 16° roll,
-11° pitch or 0.24 m drop, horizon 1000, γ 0.99.
+11° pitch or a trunk below 0.19 m, horizon 1000, γ 0.99.
 
 Tasks: ``straight`` (forward at 0.51 m/s), ``8dir`` (the eight compass directions at 85 % of
 the speed ellipse, start yaw 0) and ``8dir_any_yaw`` (the same, start yaw uniform in (−π, π]).
@@ -16,8 +16,16 @@ from mushroom_loco.environments.goals import EIGHT_DIRECTIONS, DirectionSpeedGoa
 from mushroom_loco.environments.initial_state import DatasetStates, DefaultPose
 from mushroom_loco.environments.registry import UnknownEnvironmentError, register_environment
 from mushroom_loco.environments.rewards import Reward
+from mushroom_loco.environments.termination import FallLimits
 from mushroom_loco.registry import Registry
 from mushroom_loco.robots import get_robot
+
+THESIS_FALL_LIMITS = FallLimits(max_roll=0.2793, max_pitch=0.192, min_base_height=0.19)
+"""The thesis's fall check (seed 002, 4.3), as its code runs it: LocoMuJoCo 0.4's UnitreeA1
+``_has_fallen`` ends an episode when |trunk_list| > 0.2793 rad (16°), |trunk_tilt| > 0.192 rad
+(11°) or ``trunk_tz < -0.24``. ``trunk_tz`` is a slide joint whose zero puts the trunk at 0.43 m,
+so the thesis text's "−0.24" is an absolute trunk height of 0.19 m, not a drop of 0.24 m (which
+let a robot lying on its belly, trunk at ~0.12 m, live for a whole episode). Standing: 0.27 m."""
 
 
 @dataclass(frozen=True)
@@ -43,6 +51,7 @@ class UnitreeA1(LocoEnv):
             of a random trajectory, their goal included); None starts at the default pose;
         init_fraction (float, 0.45): fraction of each trajectory start states are drawn from;
         reward (dict, None): weights of environment reward terms (none by default);
+        fall_limits (FallLimits, THESIS_FALL_LIMITS): when an episode ends in a fall;
         **kwargs: passed to ``LocoEnv`` (horizon, gamma, seed, n_substeps, timestep, ...).
     """
 
@@ -53,6 +62,7 @@ class UnitreeA1(LocoEnv):
         dataset=None,
         init_fraction: float = 0.45,
         reward: dict[str, float] | None = None,
+        fall_limits: FallLimits = THESIS_FALL_LIMITS,
         **kwargs,
     ) -> None:
         robot = get_robot("a1")
@@ -73,6 +83,7 @@ class UnitreeA1(LocoEnv):
             robot=robot,
             control=make_control(control, robot),
             goal=DirectionSpeedGoal(walk.directions),
+            fall_limits=fall_limits,
             initial_state=initial_state,
             reward=Reward(reward),
             **kwargs,

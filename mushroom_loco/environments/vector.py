@@ -44,13 +44,11 @@ class BatchedLocoEnv:
         self.qvel = np.zeros((n_envs, model.nv))
         self.goals = np.zeros((n_envs, self.env.goal_space.dim))
         self.target_velocity = np.zeros((n_envs, 2))
-        self.start_height = np.zeros(n_envs)
         self._ctrl = np.zeros((n_envs, model.nu))
         n_threads = min(n_threads, n_envs)
         self._chunks = [np.arange(i, n_envs, n_threads) for i in range(n_threads)]
         # the calling thread steps the first chunk itself; the pool's threads step the others
         self._pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
-        self._z = int(self.env.layout.base_pos[2])
 
     def seed(self, seed: int) -> None:
         self._rngs = [np.random.default_rng(seed + i) for i in range(self.n_envs)]
@@ -66,7 +64,6 @@ class BatchedLocoEnv:
             data.qvel[:] = state.qvel
             mujoco.mj_forward(self._model, data)
             self.qpos[i], self.qvel[i], self.goals[i] = data.qpos, data.qvel, state.goal
-            self.start_height[i] = state.qpos[self._z]
         self.target_velocity[worlds] = self.env.goal_space.target_velocity(self.goals[worlds])
         return self.env.observation(self.qpos, self.qvel, self.goals)
 
@@ -89,7 +86,7 @@ class BatchedLocoEnv:
         for future in others:
             future.result()
         obs, reward, absorbing, info = self.env.outcome(
-            self.qpos, self.qvel, actions, self.goals, self.target_velocity, self.start_height
+            self.qpos, self.qvel, actions, self.goals, self.target_velocity
         )
         return obs, reward, absorbing & active, info
 
