@@ -318,3 +318,25 @@ def test_thesis_expert_data_never_falls_and_its_coordinates_agree_with_ours():
     assert not env.fall_check(qpos).any()
     rpy = quat_to_rpy(qpos[:, 3:7])  # our roll/pitch match its list/tilt at this small yaw
     np.testing.assert_allclose(rpy[:, :2], euler[:, :2], atol=1e-3)
+
+
+def test_thesis_contact_model_is_an_option_and_stands():
+    import mujoco
+
+    from mushroom_loco.registry import UnknownNameError
+
+    env = LocoEnv.make("UnitreeA1.straight.position", contact_model="thesis", seed=0)
+    model = env.model
+    assert model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC and model.opt.impratio == 100.0
+    assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
+    foot = model.geom("FR_foot").id
+    assert model.geom_condim[foot] == 6 and model.geom_priority[foot] == 1
+    assert LocoEnv.make("UnitreeA1.straight.position").model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
+    env.reset()
+    hold = env.control.action_for_pose(env.robot.default_pose)
+    for _ in range(200):
+        _, _, absorbing, _ = env.step(hold)
+        assert not absorbing
+    assert 0.22 < env.base_height < 0.3
+    with pytest.raises(UnknownNameError, match="fast, thesis"):
+        LocoEnv.make("UnitreeA1.straight.torque", contact_model="soft")

@@ -67,8 +67,17 @@ def test_two_epoch_run_writes_metrics_checkpoints_and_done(expert_path, tmp_path
     assert 0.0 <= rows[-1]["R_deterministic"] <= 1000.0 and 1 <= rows[-1]["length_stochastic"] <= 1000
     assert last["epoch"] == 2 and np.isfinite(rows[-1]["disc_loss"])
     assert json.loads((run / "config.json").read_text())["algorithm"] == "GAILfO"
+    best = json.loads((run / "best.json").read_text())  # the thesis picks agents on stochastic R
+    assert best["metric"] == "R_stochastic"
+    assert best["value"] == max(row["R_stochastic"] for row in rows)
+    assert rows[int(best["epoch"]) - 1]["R_stochastic"] == best["value"]
     again = experiment(dataset_path=str(expert_path), n_epochs=2, seed=3, results_dir=str(tmp_path), **TINY)
     assert again["epoch"] == 2.0  # done: returns the last row without training
+
+
+def test_unknown_best_metric_raises(expert_path, tmp_path):
+    with pytest.raises(ValueError, match="best_metric"):
+        experiment(dataset_path=str(expert_path), best_metric="J", results_dir=str(tmp_path), **TINY)
 
 
 def test_killed_run_resumes_from_its_last_checkpoint(expert_path, tmp_path):

@@ -40,6 +40,7 @@ class LocoEnv(Environment):
         reward (Reward, None): environment reward terms (none: the thesis's MDP\\R);
         observation_parts (tuple): names of the observation parts, see ``observation.py``;
         timestep (float, 0.001): physics step in s (1 kHz as in the thesis);
+        contact_model (str, "fast"): contact/solver settings, see ``contact_models.py``;
         n_substeps (int, 10): physics steps per control step (100 Hz control);
         horizon (int, 1000): episode length in control steps;
         gamma (float, 0.99): discount factor;
@@ -56,6 +57,7 @@ class LocoEnv(Environment):
         reward: Reward | None = None,
         observation_parts: tuple[str, ...] = DEFAULT_PARTS,
         timestep: float = 0.001,
+        contact_model: str = "fast",
         n_substeps: int = 10,
         horizon: int = 1000,
         gamma: float = 0.99,
@@ -68,7 +70,7 @@ class LocoEnv(Environment):
         self.goal_space = goal
         self.reward_fn = reward if reward is not None else Reward()
 
-        self._model = build_model(robot, control, timestep)
+        self._model = build_model(robot, control, timestep, contact_model)
         self._data = mujoco.MjData(self._model)
         self._n_substeps = n_substeps
 

@@ -52,7 +52,8 @@ class UnitreeA1(LocoEnv):
         init_fraction (float, 0.45): fraction of each trajectory start states are drawn from;
         reward (dict, None): weights of environment reward terms (none by default);
         fall_limits (FallLimits, THESIS_FALL_LIMITS): when an episode ends in a fall;
-        **kwargs: passed to ``LocoEnv`` (horizon, gamma, seed, n_substeps, timestep, ...).
+        **kwargs: passed to ``LocoEnv`` (horizon, gamma, seed, n_substeps, timestep, contact_model
+            ("fast" or "thesis": the thesis model's elliptic cone, impratio 100, Euler, soft feet), ...).
     """
 
     def __init__(

@@ -6,7 +6,8 @@ A1, evaluated every epoch with the thesis's metrics, checkpointed and resumable.
 
 Writes ``results_dir/<seed>/``: ``config.json``, ``metrics.csv`` (one row per epoch),
 TensorBoard events in ``tensorboard/``, ``agent_epoch_<E>.msh`` every ``checkpoint_every``
-epochs, ``agent_best.msh`` (best deterministic R, see ``best.json``), ``state.json`` (where to resume)
+epochs, ``agent_best.msh`` (best R of the stochastic policy by default, as the thesis picks its agents;
+see ``best.json``), ``state.json`` (where to resume)
 and ``done``.
 """
 
@@ -31,6 +32,7 @@ from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate
 from mushroom_loco.utils.files import atomic_path
 
 ALGORITHMS = {"GAIL": GAIL, "GAILfO": GAILfO, "VAIL": VAIL, "VAILfO": VAILfO}
+BEST_METRICS = ("R_stochastic", "R_deterministic")
 
 
 def experiment(
@@ -59,6 +61,7 @@ def experiment(
     info_constraint: float = 1.0,
     env_reward_fraction: float = 0.0,
     checkpoint_every: int = 10,
+    best_metric: str = "R_stochastic",
     torch_threads: int = 1,
     seed: int = 0,
     results_dir: str = "./logs",
@@ -70,11 +73,15 @@ def experiment(
     dataset_path: demonstrations (.npz); empty: generate them with the MPC expert (expert_backend,
     expert_samples per trajectory at 500 Hz, expert_noise_seeds) for the task's directions;
     n_envs > 1 runs the vector core on a batched env; actor_hidden / disc_hidden: comma-separated
-    layer sizes; the rest are the thesis's hyper-parameters (reference/algorithms.md). ``labels``
+    layer sizes; best_metric: the metrics.csv column that picks ``agent_best.msh`` (R_stochastic:
+    the thesis's choice, seed 002 5.1 "we only evaluate the stochastic policies"; R_deterministic is
+    the alternative); the rest are the thesis's hyper-parameters (reference/algorithms.md). ``labels``
     (e.g. grid=..., task=... from a launcher's ``key__`` folders) are only recorded in config.json.
     """
     if algorithm not in ALGORITHMS:
         raise ValueError(f"unknown algorithm {algorithm!r}; expected one of {sorted(ALGORITHMS)}")
+    if best_metric not in BEST_METRICS:
+        raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
     run_dir = Path(results_dir) / str(seed)
     if (run_dir / "done").exists():
         print(f"{run_dir} is done; delete its 'done' file to run it again")
@@ -150,10 +157,12 @@ def experiment(
         for key, value in row.items():
             writer.add_scalar(key, value, state["env_steps"])
         writer.flush()
-        best = _read_json(run_dir / "best.json") or {"R_deterministic": -1.0}
-        if row["R_deterministic"] > best["R_deterministic"]:
+        best = _read_json(run_dir / "best.json")
+        if best is None or best.get("metric") != best_metric or row[best_metric] > best["value"]:
             agent.save(run_dir / "agent_best.msh")
-            _write_json(run_dir / "best.json", {"epoch": epoch, "R_deterministic": row["R_deterministic"]})
+            _write_json(
+                run_dir / "best.json", {"epoch": epoch, "metric": best_metric, "value": row[best_metric]}
+            )
         if epoch % checkpoint_every == 0 or epoch == n_epochs:
             agent.save(run_dir / f"agent_epoch_{epoch}.msh")
             state["epoch"] = epoch

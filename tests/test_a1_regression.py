@@ -1,0 +1,55 @@
+"""The A1 environment replays its recorded behaviour bit for bit (tests/regression/a1_cases.py,
+recorded after the issue-10 fall-check fix): observations, rewards, absorbing flags and info of
+the single env and of every batched world, for fixed seeds and actions."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent / "regression"))
+from a1_cases import CASES, RECORD, run_batched, run_single  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def record():
+    with np.load(RECORD, allow_pickle=False) as data:
+        return {key: data[key] for key in data.files}
+
+
+def recorded(record, prefix):
+    return {key[len(prefix) :]: value for key, value in record.items() if key.startswith(prefix)}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_single_env_replays_the_record(case, record):
+    expected = recorded(record, f"{case}/")
+    expected = {key: value for key, value in expected.items() if not key.startswith("batched/")}
+    got = run_single(case, expected.pop("actions"))
+    assert sorted(got) == sorted(expected)
+    for key in expected:
+        np.testing.assert_array_equal(got[key], expected[key], err_msg=f"{case}: {key}")
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_every_batched_world_replays_the_record(case, record):
+    expected = recorded(record, f"{case}/batched/")
+    got = run_batched(case, expected.pop("actions"))
+    assert sorted(got) == sorted(expected)
+    for key in expected:
+        np.testing.assert_array_equal(got[key], expected[key], err_msg=f"{case}: batched {key}")
+
+
+def test_thesis_experiment_gives_the_recorded_curve(tmp_path):
+    import csv
+
+    from a1_cases import CURVE, run_experiment
+
+    with CURVE.open() as f:
+        expected = [{key: float(value) for key, value in row.items()} for row in csv.DictReader(f)]
+    got = run_experiment(str(tmp_path))
+    assert len(got) == len(expected) == 3
+    for got_row, expected_row in zip(got, expected):
+        assert got_row.keys() == expected_row.keys()
+        np.testing.assert_array_equal(list(got_row.values()), list(expected_row.values()))
