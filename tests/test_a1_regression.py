@@ -27,7 +27,7 @@ def test_single_env_replays_the_record(case, record):
     expected = recorded(record, f"{case}/")
     expected = {key: value for key, value in expected.items() if not key.startswith("batched/")}
     got = run_single(case, expected.pop("actions"))
-    assert sorted(got) == sorted(expected)
+    assert set(expected) <= set(got)  # later info keys (timeout, reward groups) are new, not changed
     for key in expected:
         np.testing.assert_array_equal(got[key], expected[key], err_msg=f"{case}: {key}")
 
@@ -36,7 +36,7 @@ def test_single_env_replays_the_record(case, record):
 def test_every_batched_world_replays_the_record(case, record):
     expected = recorded(record, f"{case}/batched/")
     got = run_batched(case, expected.pop("actions"))
-    assert sorted(got) == sorted(expected)
+    assert set(expected) <= set(got)
     for key in expected:
         np.testing.assert_array_equal(got[key], expected[key], err_msg=f"{case}: batched {key}")
 

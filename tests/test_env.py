@@ -9,7 +9,7 @@ from mushroom_rl.algorithms.actor_critic import PPO
 from mushroom_rl.core import Core, Environment
 from mushroom_rl.policy import GaussianTorchPolicy
 
-from mushroom_loco.datasets.quaternion import quat_multiply
+from mushroom_loco.rotations import quat_multiply, quat_to_rpy
 from mushroom_loco.environments import (
     A1_TASKS,
     EIGHT_DIRECTIONS,
@@ -22,7 +22,6 @@ from mushroom_loco.environments import (
     UnknownEnvironmentError,
 )
 from mushroom_loco.environments.rendering import write_video
-from mushroom_loco.environments.state import quat_to_rpy
 
 
 class MLP(nn.Module):

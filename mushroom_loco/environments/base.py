@@ -1,7 +1,9 @@
 """``LocoEnv``: a robot-agnostic mushroom-rl Environment composed of named pieces.
 
-What varies between studies (control mode, goal, absorbing check, reward, initial state,
-observation parts) is an object passed in; the env only steps physics and calls them.
+What varies between studies (control mode, goal, absorbing check, reward groups, initial state,
+observation groups, hooks) is an object passed in. The env is the N = 1 face of ``LocoWorlds``
+(core.py), which holds the only implementation of reset and step; ``BatchedLocoEnv`` is its
+N-world face. ``LocoEnv.make(name, n_worlds=N)`` builds the core for N worlds.
 """
 
 from __future__ import annotations
@@ -12,20 +14,19 @@ from mushroom_rl.core import Environment, MDPInfo
 from mushroom_rl.utils.spaces import Box
 
 from mushroom_loco.environments.control import ControlMode
+from mushroom_loco.environments.core import ActionError, LocoWorlds, WorldPieces
 from mushroom_loco.environments.goals import DirectionSpeedGoal
-from mushroom_loco.environments.initial_state import DefaultPose, InitialState
-from mushroom_loco.environments.model import build_model
-from mushroom_loco.environments.observation import DEFAULT_PARTS, Observation
+from mushroom_loco.environments.hooks import Hook
+from mushroom_loco.environments.initial_state import InitialState
+from mushroom_loco.environments.observation import DEFAULT_PARTS
 from mushroom_loco.environments.registry import ENVIRONMENTS, parse_env_name
 from mushroom_loco.environments.rendering import OffscreenRenderer
-from mushroom_loco.environments.rewards import Reward, StepContext, velocity_tracking_metric
-from mushroom_loco.environments.state import StateLayout, as_index
-from mushroom_loco.environments.termination import FallCheck, FallLimits
+from mushroom_loco.environments.rewards import Reward
+from mushroom_loco.environments.termination import FallLimits
+from mushroom_loco.environments.view import StateView
 from mushroom_loco.robots import RobotSpec
 
-
-class ActionError(ValueError):
-    """An action of the wrong shape or with NaN/inf entries."""
+__all__ = ["ActionError", "LocoEnv"]
 
 
 class LocoEnv(Environment):
@@ -37,14 +38,19 @@ class LocoEnv(Environment):
         goal (DirectionSpeedGoal): draws the episode's goal, gives the target velocity;
         fall_limits (FallLimits): roll, pitch and absolute base-height limits of the fall check;
         initial_state (DefaultPose | DatasetStates, None): start-state distribution (default pose);
-        reward (Reward, None): environment reward terms (none: the thesis's MDP\\R);
-        observation_parts (tuple): names of the observation parts, see ``observation.py``;
+        reward (Reward, None): environment reward groups (none: the thesis's MDP\\R);
+        observation_parts (tuple): terms of the policy observation, see ``observation.py``;
+        observation_groups (dict, None): further groups, e.g. {"critic": (...)}, in info["obs_<g>"];
+        observation_noise (dict, None): {group: {term: std}} noise on live observations;
+        hooks (tuple[Hook, ...]): on-reset / interval / after-step pieces;
         timestep (float, 0.001): physics step in s (1 kHz as in the thesis);
         contact_model (str, "fast"): contact/solver settings, see ``contact_models.py``;
         n_substeps (int, 10): physics steps per control step (100 Hz control);
         horizon (int, 1000): episode length in control steps;
         gamma (float, 0.99): discount factor;
-        seed (int, None): seed of the env's random generator.
+        seed (int, None): seed of world 0's random generator (world i: seed + i);
+        n_worlds (int, 1): worlds of the core; ``reset``/``step`` need 1, use ``BatchedLocoEnv`` else;
+        n_threads (int, 2): threads stepping physics when n_worlds > 1.
     """
 
     def __init__(
@@ -56,39 +62,39 @@ class LocoEnv(Environment):
         initial_state=None,
         reward: Reward | None = None,
         observation_parts: tuple[str, ...] = DEFAULT_PARTS,
+        observation_groups: dict[str, tuple[str, ...]] | None = None,
+        observation_noise: dict[str, dict[str, float]] | None = None,
+        hooks: tuple[Hook, ...] = (),
         timestep: float = 0.001,
         contact_model: str = "fast",
         n_substeps: int = 10,
         horizon: int = 1000,
         gamma: float = 0.99,
         seed: int | None = None,
+        n_worlds: int = 1,
+        n_threads: int = 2,
     ) -> None:
-        if n_substeps < 1 or timestep <= 0:
-            raise ValueError(f"need n_substeps >= 1 and timestep > 0, got {n_substeps}, {timestep}")
-        self.robot = robot
-        self.control = control
-        self.goal_space = goal
-        self.reward_fn = reward if reward is not None else Reward()
-
-        self._model = build_model(robot, control, timestep, contact_model)
-        self._data = mujoco.MjData(self._model)
-        self._n_substeps = n_substeps
-
-        self.layout = StateLayout.from_model(self._model, robot)
-        self.observation = Observation(self.layout, goal.dim, observation_parts)
-        self.fall_check = FallCheck(self.layout, fall_limits)
-        self.initial_state = (
-            initial_state if initial_state is not None else DefaultPose(robot.default_qpos, self._model.nv)
+        groups = {"policy": tuple(observation_parts), **(observation_groups or {})}
+        pieces = WorldPieces(
+            robot,
+            control,
+            goal,
+            fall_limits,
+            initial_state,
+            reward,
+            groups,
+            observation_noise or {},
+            tuple(hooks),
+            contact_model,
         )
-        self._trunk_id = self._model.body(robot.base_body).id
-        self._foot_geom_ids = np.array([self._model.geom(name).id for name in robot.foot_geoms])
+        self.core = LocoWorlds(pieces, n_worlds, timestep, n_substeps, horizon, seed, n_threads)
+        self.robot, self.control, self.goal_space = robot, control, goal
+        self.reward_fn = self.core.reward
+        self.layout, self.observation = self.core.layout, self.core.observation
+        self.fall_check, self.initial_state = self.core.fall_check, self.core.initial_state
+        self._trunk_id = self.core.model.body(robot.base_body).id
+        self._foot_geom_ids = np.array([self.core.model.geom(name).id for name in robot.foot_geoms])
         self._renderer: OffscreenRenderer | None = None
-
-        self._rng = np.random.default_rng(seed)
-        self._goal = goal.goals[0]  # until the first reset draws one
-        self._target_velocity = goal.target_velocity(self._goal)
-        self._action_shape = (robot.n_joints,)
-        self._base_vel_xy = as_index(self.layout.base_lin_vel[:2])
 
         obs_low = np.full(self.observation.dim, -np.inf)
         obs_high = np.full(self.observation.dim, np.inf)
@@ -112,76 +118,37 @@ class LocoEnv(Environment):
         return ENVIRONMENTS.get(env_cls).generate(*options, *args, **kwargs)
 
     def seed(self, seed: int | None) -> None:
-        self._rng = np.random.default_rng(seed)
+        self.core.seed(seed)
 
     def reset(self, state=None) -> np.ndarray:
         """Start an episode from ``state`` (an ``InitialState``, or a vector [qpos, qvel(, goal)]),
         or from a draw of the initial-state distribution when ``state`` is None."""
+        self._single_world()
         if state is not None and not isinstance(state, InitialState):
             state = self._state_from_vector(np.asarray(state, dtype=float))
-        state = self.draw_episode_start(self._rng, state)
-        mujoco.mj_resetData(self._model, self._data)
-        self._data.qpos[:] = state.qpos
-        self._data.qvel[:] = state.qvel
-        mujoco.mj_forward(self._model, self._data)
-        self._goal = state.goal
-        self._target_velocity = self.goal_space.target_velocity(self._goal)
-        return self.observation(self._data.qpos, self._data.qvel, self._goal)
+        return self.core.reset_all(states=[state])[0]
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, dict]:
-        action = self.check_action(action)
-        self._data.ctrl[:] = self.control.ctrl(action)
-        mujoco.mj_step(self._model, self._data, nstep=self._n_substeps)
-        return self.outcome(self._data.qpos, self._data.qvel, action, self._goal, self._target_velocity)
-
-    # the pieces a batched env shares: each works on one state or on arrays of states --------
-    def draw_episode_start(self, rng: np.random.Generator, state: InitialState | None = None) -> InitialState:
-        """The start of an episode: ``state`` or a draw of the initial-state distribution, with
-        a goal (the state's own, else drawn from the goal space). All randomness comes from ``rng``."""
-        if state is None:
-            state = self.initial_state.sample(rng, self.layout)
-        goal = np.asarray(state.goal, dtype=float) if state.goal is not None else self.goal_space.sample(rng)
-        return InitialState(state.qpos, state.qvel, goal)
-
-    def check_action(self, action: np.ndarray) -> np.ndarray:
-        """The action as float array of the action shape (leading batch dims allowed), or ActionError."""
-        action = np.asarray(action, dtype=float)
-        if action.shape[-1:] != self._action_shape or action.ndim > 2:
-            raise ActionError(f"expected an action of shape {self._action_shape}, got {action.shape}")
-        if not np.isfinite(action).all():
-            raise ActionError(f"action has NaN or inf entries: {action}")
-        return action
-
-    def outcome(
-        self,
-        qpos: np.ndarray,
-        qvel: np.ndarray,
-        action: np.ndarray,
-        goal: np.ndarray,
-        target_velocity: np.ndarray,
-    ) -> tuple:
-        """(obs, reward, absorbing, info) after a control step, for one state or a batch."""
-        obs = self.observation(qpos, qvel, goal)
-        absorbing = self.fall_check(qpos)
-        base_velocity = qvel[..., self._base_vel_xy]
-        info = {"tracking_reward": velocity_tracking_metric(target_velocity, base_velocity)}
-        reward = np.zeros(qpos.shape[:-1]) if qpos.ndim > 1 else 0.0
-        if self.reward_fn.weights:
-            ctx = StepContext(
-                qpos.copy(), qvel.copy(), action, goal, base_velocity.copy(), target_velocity, absorbing
-            )
-            reward, terms = self.reward_fn(ctx)
-            info.update({f"reward_{name}": value for name, value in terms.items()})
-        return obs, reward, absorbing, info
+        self._single_world()
+        action = self.core.check_action(action)
+        if action.ndim != 1:
+            raise ActionError(f"expected an action of shape {action.shape[-1:]}, got {action.shape}")
+        obs, reward, absorbing, info = self.core.step_all(action[None])
+        return (
+            obs[0],
+            float(reward[0]),
+            bool(absorbing[0]),
+            {key: _item(value) for key, value in info.items()},
+        )
 
     def render(self, record: bool = False, width: int = 640, height: int = 360) -> np.ndarray:
         """RGB frame from the tracking camera with the goal arrow above the trunk."""
         if self._renderer is None:
-            self._renderer = OffscreenRenderer(self._model, width, height, camera="track")
-        trunk = self._data.xpos[self._trunk_id]
+            self._renderer = OffscreenRenderer(self.model, width, height, camera="track")
+        trunk = self.data.xpos[self._trunk_id]
         start = trunk + np.array([0.0, 0.0, 0.25])
-        end = start + 0.5 * np.append(self._goal[:2], 0.0)
-        return self._renderer.render(self._data, arrow=(start, end))
+        end = start + 0.5 * np.append(self.core.goal[0, :2], 0.0)
+        return self._renderer.render(self.data, arrow=(start, end))
 
     def stop(self) -> None:
         if self._renderer is not None:
@@ -190,32 +157,77 @@ class LocoEnv(Environment):
 
     # package interface -----------------------------------------------------------------------
     def obs_from_state(
-        self, qpos: np.ndarray, qvel: np.ndarray, goal: np.ndarray | None = None
+        self,
+        qpos: np.ndarray,
+        qvel: np.ndarray,
+        goal: np.ndarray | None = None,
+        group: str = "policy",
+        **fields: np.ndarray,
     ) -> np.ndarray:
-        """Observation(s) of states (batched over leading dims): what a dataset turns into."""
-        return self.observation(qpos, qvel, goal)
+        """Observation(s) of states (batched over leading dims): what a dataset turns into. Terms
+        that read more than (qpos, qvel, goal) take it from ``fields`` (action, previous_action,
+        phase, contacts), e.g. a dataset's arrays."""
+        qpos = np.asarray(qpos, dtype=float)
+        qvel = np.asarray(qvel, dtype=float)
+        lead = qpos.shape[:-1]
+        if qpos.shape[-1] != self.layout.nq or qvel.shape[:-1] != lead or qvel.shape[-1] != self.layout.nv:
+            raise ValueError(
+                f"expected qpos (..., {self.layout.nq}) and qvel (..., {self.layout.nv}) with the same "
+                f"leading shape, got {qpos.shape} and {qvel.shape}"
+            )
+        observation = self.core.observations[group]
+        rows = int(np.prod(lead))
+        if "goal" in observation.slices:
+            if goal is None:
+                raise ValueError(
+                    f"this observation includes a goal of size {observation.goal_dim}; pass goal="
+                )
+            goal = np.broadcast_to(np.asarray(goal, dtype=float), lead + (observation.goal_dim,)).reshape(
+                rows, -1
+            )
+        extra = {
+            key: np.asarray(value).reshape((rows,) + np.shape(value)[len(lead) :])
+            for key, value in fields.items()
+        }
+        view = StateView(
+            self.layout, self.robot, self.model, qpos.reshape(rows, -1), qvel.reshape(rows, -1), goal, **extra
+        )
+        return observation(view).reshape(lead + (observation.dim,))
+
+    def set_training_progress(self, global_step: int | None = None, iteration: int | None = None) -> None:
+        """Where training stands, for curricula and decaying schedules (hooks read it)."""
+        if global_step is not None:
+            self.core.progress.global_step = int(global_step)
+        if iteration is not None:
+            self.core.progress.iteration = int(iteration)
 
     def foot_contacts(self) -> np.ndarray:
         """Whether each foot geom (spec order) touches something, from the current contacts."""
-        n = self._data.ncon
-        touching = np.concatenate([self._data.contact.geom1[:n], self._data.contact.geom2[:n]])
+        n = self.data.ncon
+        touching = np.concatenate([self.data.contact.geom1[:n], self.data.contact.geom2[:n]])
         return np.isin(self._foot_geom_ids, touching)
 
     @property
     def model(self) -> mujoco.MjModel:
-        return self._model
+        return self.core.models[0]
 
     @property
     def data(self) -> mujoco.MjData:
-        return self._data
+        return self.core.datas[0]
 
     @property
     def goal(self) -> np.ndarray:
-        return self._goal.copy()
+        return self.core.goal[0].copy()
 
     @property
     def base_height(self) -> float:
-        return float(self._data.qpos[self.layout.base_pos[2]])
+        return float(self.data.qpos[self.layout.base_pos[2]])
+
+    def _single_world(self) -> None:
+        if self.core.n_worlds != 1:
+            raise RuntimeError(
+                f"this env runs {self.core.n_worlds} worlds; step it through BatchedLocoEnv / core.step_all"
+            )
 
     def _state_from_vector(self, vector: np.ndarray) -> InitialState:
         nq, nv, ng = self.layout.nq, self.layout.nv, self.goal_space.dim
@@ -226,3 +238,9 @@ class LocoEnv(Environment):
             )
         goal = vector[nq + nv :] if vector.shape[0] > nq + nv else None
         return InitialState(vector[:nq].copy(), vector[nq : nq + nv].copy(), goal)
+
+
+def _item(value: np.ndarray):
+    """World 0's entry: a Python scalar for scalar entries, an array for vector ones."""
+    entry = value[0]
+    return entry.item() if np.ndim(entry) == 0 else entry

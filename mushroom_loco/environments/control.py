@@ -3,6 +3,11 @@
 Each mode writes its actuators into the MjSpec from the robot spec before compiling, so the
 same MJCF serves every mode. Actions are clipped to [-1, 1] as in the thesis (seed 002, 4.1):
 a Gaussian policy's samples leave the box, the robot's motors cannot.
+
+Two paths: ``ctrl(action)`` sets ``data.ctrl`` once per control step and MuJoCo's actuators do
+the rest (torque motors, PD position actuators: the fast path); a mode with ``per_substep``
+computes torques in Python before every physics substep from the state of that substep
+(``substep_torques``), for control laws MuJoCo's actuators cannot express.
 """
 
 from __future__ import annotations
@@ -10,6 +15,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from mushroom_loco.registry import Registry
 from mushroom_loco.robots import RobotSpec
 
 
@@ -17,6 +23,10 @@ class ControlMode:
     """Base class: ``configure`` sets the actuators up, ``ctrl`` maps actions to ``data.ctrl``."""
 
     name = "base"
+    per_substep = False  # True: the core calls begin_step once and substep_torques every substep
+
+    def bind(self, n_worlds: int) -> None:
+        """Allocate per-world state (e.g. gains a randomizer can change)."""
 
     def configure(self, spec: mujoco.MjSpec, robot: RobotSpec) -> None:
         by_joint = {act.target: act for act in spec.actuators}
@@ -85,10 +95,63 @@ class PositionControl(ControlMode):
         return (np.asarray(joint_pos) - self._low) / self._half_range - 1.0
 
 
-CONTROL_MODES: dict[str, type[ControlMode]] = {"torque": TorqueControl, "position": PositionControl}
+class PDControl(ControlMode):
+    """PD position control computed at every physics substep, with an additive action prior:
+
+        τ = clip(kp·(q0 + s·a − q) − kd·q̇ + w·kp·(q_ref − q), ±τ_max)
+
+    (APEX, seed 000, eq. 2: the prior torque w·Kp(q_ref − q) pulls towards a reference pose
+    with a weight w the training schedule decays; w = 0 is the deployment controller).
+    ``kp``/``kd`` are per-world (N, n_joints) arrays so that randomization can scale them.
+
+    Args:
+        robot (RobotSpec): gains, torque limits, default pose q0;
+        action_scale (float, 0.25): s, rad per unit action.
+    """
+
+    name = "pd"
+    per_substep = True
+
+    def __init__(self, robot: RobotSpec, action_scale: float = 0.25) -> None:
+        self._robot = robot
+        self.action_scale = action_scale
+        self.default_pose = np.asarray(robot.default_pose, dtype=float)
+        self.torque_limits = np.asarray(robot.torque_limits, dtype=float)
+        self.prior_weight = 0.0
+        self.bind(1)
+
+    def bind(self, n_worlds: int) -> None:
+        self.kp = np.tile(np.asarray(self._robot.kp, dtype=float), (n_worlds, 1))
+        self.kd = np.tile(np.asarray(self._robot.kd, dtype=float), (n_worlds, 1))
+        self.targets = np.tile(self.default_pose, (n_worlds, 1))
+        self.prior_targets = np.tile(self.default_pose, (n_worlds, 1))
+
+    def _set_actuator(self, actuator: mujoco.MjsActuator, robot: RobotSpec, i: int) -> None:
+        TorqueControl._set_actuator(self, actuator, robot, i)
+
+    def ctrl(self, action: np.ndarray) -> np.ndarray:
+        raise TypeError("PDControl computes torques per substep; the core calls substep_torques")
+
+    def begin_step(self, action: np.ndarray, ids: np.ndarray) -> None:
+        """Targets q0 + s·clip(a) of worlds ``ids`` for the coming control step."""
+        self.targets[ids] = self.default_pose + self.action_scale * np.clip(action, -1.0, 1.0)
+
+    def substep_torques(
+        self, ids: np.ndarray, joint_pos: np.ndarray, joint_vel: np.ndarray, time: np.ndarray
+    ) -> np.ndarray:
+        """Torques (len(ids), n_joints) from the joint state of this substep (and its sim time)."""
+        kp = self.kp[ids]
+        tau = kp * (self.targets[ids] - joint_pos) - self.kd[ids] * joint_vel
+        if self.prior_weight:
+            tau += self.prior_weight * kp * (self.prior_targets[ids] - joint_pos)
+        return np.clip(tau, -self.torque_limits, self.torque_limits)
+
+
+CONTROL_MODES: Registry[type[ControlMode]] = Registry("control mode")
+CONTROL_MODES.register("torque", TorqueControl)
+CONTROL_MODES.register("position", PositionControl)
+CONTROL_MODES.register("pd", PDControl)
 
 
 def make_control(name: str, robot: RobotSpec) -> ControlMode:
-    if name not in CONTROL_MODES:
-        raise ValueError(f"unknown control mode {name!r}; expected one of {sorted(CONTROL_MODES)}")
-    return CONTROL_MODES[name](robot)
+    return CONTROL_MODES.get(name)(robot)

@@ -9,11 +9,16 @@ from __future__ import annotations
 
 import numpy as np
 
+from mushroom_loco.expert_generation.speed_ellipse import THESIS_SPEED_ELLIPSE, THESIS_SPEED_FRACTION
+
 EIGHT_DIRECTIONS = tuple(float(k * np.pi / 4.0) for k in range(8))
 
 
 def ellipse_speed(
-    direction: float, max_forward: float = 0.6, max_sideways: float = 0.4, fraction: float = 0.85
+    direction: float,
+    max_forward: float = THESIS_SPEED_ELLIPSE.forward,
+    max_sideways: float = THESIS_SPEED_ELLIPSE.sideways,
+    fraction: float = THESIS_SPEED_FRACTION,
 ) -> float:
     """Speed along ``direction`` (rad, robot frame at yaw 0) on ``fraction`` of the speed ellipse."""
     c, s = np.cos(direction), np.sin(direction)

@@ -12,9 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mushroom_loco.datasets.quaternion import quat_multiply, yaw_quaternion
 from mushroom_loco.environments.goals import DirectionSpeedGoal
 from mushroom_loco.environments.state import StateLayout
+from mushroom_loco.rotations import quat_multiply, yaw_quaternion
 
 
 @dataclass

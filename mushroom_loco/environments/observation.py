@@ -1,87 +1,205 @@
-"""The observation, assembled from named parts so that a dataset state turns into exactly
-the vector the environment returns (``obs_from_state``), which is what discriminators see.
+"""Observation terms and groups.
 
-Parts (thesis, seed 002, eq. 4.1 plus the goal of eq. 4.3; x and y are left out so the gait
-does not depend on where the robot is):
-  base_height   base z in the world (1)
-  base_rpy      roll, pitch, yaw of the base (3)
-  joint_pos     hinge positions in spec order
-  base_lin_vel  base linear velocity, world frame (MuJoCo's free-joint convention) (3)
-  base_ang_vel  base angular velocity, body frame (MuJoCo's free-joint convention) (3)
-  joint_vel     hinge velocities in spec order
-  goal          the goal vector (e.g. cos θ, sin θ, speed)
+A term is a named function of a ``StateView`` returning (N, size); a group (the policy's
+observation, the privileged critic's, the discriminator's features) concatenates terms in
+order, optionally with per-term Gaussian noise on live states. The same group runs over
+dataset rows (``LocoEnv.obs_from_state``), which is what discriminators are fed.
+
+Terms (``OBSERVATION_TERMS``):
+  base_height          base z in the world (1)
+  base_rpy             roll, pitch, yaw of the base, intrinsic z-y-x (3)
+  projected_gravity    gravity direction in the base frame (3)
+  joint_pos            hinge positions in spec order (n_joints)
+  joint_pos_rel        hinge positions minus the default pose (n_joints)
+  joint_vel            hinge velocities (n_joints)
+  base_lin_vel         base linear velocity, world frame (MuJoCo's free joint) (3)
+  base_lin_vel_body    the same in the base frame (3)
+  base_lin_vel_heading the same in the heading (yaw-only) frame (3)
+  base_ang_vel         base angular velocity, base frame (MuJoCo's free joint) (3)
+  base_ang_vel_world   the same in the world frame (3)
+  goal                 the goal / command vector (goal_dim)
+  last_action          the action of the last step (n_actions)
+  phase                sin, cos of 2π·phase (2)
+  feet_pos_heading     feet sites relative to the base, heading frame, forward kinematics (3·n_feet)
+  foot_contacts        foot contact flags (n_feet)
+  foot_forces          world-frame foot contact forces (3·n_feet)
+
+The thesis's A1 observation (seed 002, eq. 4.1 plus the goal of eq. 4.3) is ``DEFAULT_PARTS``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
-from mushroom_loco.environments.state import StateLayout, as_index, quat_to_rpy
-
-PartFn = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+from mushroom_loco.environments.view import StateView
+from mushroom_loco.registry import Registry
+from mushroom_loco.robots import RobotSpec
 
 DEFAULT_PARTS = ("base_height", "base_rpy", "joint_pos", "base_lin_vel", "base_ang_vel", "joint_vel", "goal")
 
 
-class Observation:
-    """Builds observations from (qpos, qvel, goal), batched over any leading dimensions."""
+@dataclass(frozen=True)
+class ObsSizes:
+    """What term sizes depend on."""
 
-    def __init__(self, layout: StateLayout, goal_dim: int, parts: tuple[str, ...] = DEFAULT_PARTS) -> None:
-        n_joints = len(layout.joint_pos)
-        sizes = {
-            "base_height": 1,
-            "base_rpy": 3,
-            "joint_pos": n_joints,
-            "base_lin_vel": 3,
-            "base_ang_vel": 3,
-            "joint_vel": n_joints,
-            "goal": goal_dim,
-        }
-        unknown = [p for p in parts if p not in sizes]
-        if unknown:
-            raise ValueError(f"unknown observation parts {unknown}; expected a subset of {sorted(sizes)}")
+    n_joints: int
+    n_feet: int
+    goal_dim: int
+    n_actions: int
+
+
+@dataclass(frozen=True)
+class ObservationTerm:
+    size: Callable[[ObsSizes], int]
+    compute: Callable[[StateView], np.ndarray]
+
+
+OBSERVATION_TERMS: Registry[ObservationTerm] = Registry("observation term")
+
+
+def observation_term(name: str, size: Callable[[ObsSizes], int]):
+    """Decorator registering ``fn(view) -> (N, size)`` as an observation term."""
+
+    def register(fn: Callable[[StateView], np.ndarray]) -> Callable[[StateView], np.ndarray]:
+        OBSERVATION_TERMS.register(name, ObservationTerm(size, fn))
+        return fn
+
+    return register
+
+
+@observation_term("base_height", lambda s: 1)
+def base_height(view: StateView) -> np.ndarray:
+    return view.qpos[:, view.idx.z]
+
+
+@observation_term("base_rpy", lambda s: 3)
+def base_rpy(view: StateView) -> np.ndarray:
+    return view.rpy
+
+
+@observation_term("projected_gravity", lambda s: 3)
+def projected_gravity(view: StateView) -> np.ndarray:
+    return view.to_base(np.broadcast_to([0.0, 0.0, -1.0], (view.n, 3)))
+
+
+@observation_term("joint_pos", lambda s: s.n_joints)
+def joint_pos(view: StateView) -> np.ndarray:
+    return view.qpos[:, view.idx.joint_pos]
+
+
+@observation_term("joint_pos_rel", lambda s: s.n_joints)
+def joint_pos_rel(view: StateView) -> np.ndarray:
+    return view.qpos[:, view.idx.joint_pos] - np.asarray(view.robot.default_pose)
+
+
+@observation_term("joint_vel", lambda s: s.n_joints)
+def joint_vel(view: StateView) -> np.ndarray:
+    return view.qvel[:, view.idx.joint_vel]
+
+
+@observation_term("base_lin_vel", lambda s: 3)
+def base_lin_vel(view: StateView) -> np.ndarray:
+    return view.qvel[:, view.idx.lin_vel]
+
+
+@observation_term("base_lin_vel_body", lambda s: 3)
+def base_lin_vel_body(view: StateView) -> np.ndarray:
+    return view.to_base(view.qvel[:, view.idx.lin_vel])
+
+
+@observation_term("base_lin_vel_heading", lambda s: 3)
+def base_lin_vel_heading(view: StateView) -> np.ndarray:
+    return view.to_heading(view.qvel[:, view.idx.lin_vel])
+
+
+@observation_term("base_ang_vel", lambda s: 3)
+def base_ang_vel(view: StateView) -> np.ndarray:
+    return view.qvel[:, view.idx.ang_vel]
+
+
+@observation_term("base_ang_vel_world", lambda s: 3)
+def base_ang_vel_world(view: StateView) -> np.ndarray:
+    return np.einsum("nij,nj->ni", view.base_rotation, view.qvel[:, view.idx.ang_vel])
+
+
+@observation_term("goal", lambda s: s.goal_dim)
+def goal(view: StateView) -> np.ndarray:
+    return view.require("goal", view.goal)
+
+
+@observation_term("last_action", lambda s: s.n_actions)
+def last_action(view: StateView) -> np.ndarray:
+    return view.action
+
+
+@observation_term("phase", lambda s: 2)
+def phase(view: StateView) -> np.ndarray:
+    angle = 2.0 * np.pi * view.phase
+    return np.stack([np.sin(angle), np.cos(angle)], axis=-1)
+
+
+@observation_term("feet_pos_heading", lambda s: 3 * s.n_feet)
+def feet_pos_heading(view: StateView) -> np.ndarray:
+    relative = view.site_positions(view.robot.feet) - view.qpos[:, view.layout.base_pos][:, None, :]
+    return view.to_heading(relative).reshape(view.n, -1)
+
+
+@observation_term("foot_contacts", lambda s: s.n_feet)
+def foot_contacts(view: StateView) -> np.ndarray:
+    return view.foot_contacts.astype(float)
+
+
+@observation_term("foot_forces", lambda s: 3 * s.n_feet)
+def foot_forces(view: StateView) -> np.ndarray:
+    return view.foot_forces.reshape(view.n, -1)
+
+
+class Observation:
+    """One observation group: named terms concatenated in order.
+
+    Args:
+        sizes (ObsSizes): robot/goal/action sizes the terms depend on;
+        parts (tuple[str, ...]): term names, see ``OBSERVATION_TERMS``;
+        noise (dict[str, float], None): std of Gaussian noise added to a term on live states.
+    """
+
+    def __init__(
+        self, sizes: ObsSizes, parts: tuple[str, ...] = DEFAULT_PARTS, noise: dict[str, float] | None = None
+    ) -> None:
+        for part in parts:
+            if part not in OBSERVATION_TERMS:
+                raise ValueError(
+                    f"unknown observation parts {[p for p in parts if p not in OBSERVATION_TERMS]}; "
+                    f"expected a subset of {list(OBSERVATION_TERMS.names())}"
+                )
+        noise = dict(noise or {})
+        if set(noise) - set(parts) or any(not std >= 0.0 for std in noise.values()):
+            raise ValueError(f"noise must map terms of this group {parts} to stds >= 0, got {noise}")
         self.parts = tuple(parts)
-        self._layout = layout
-        z, quat = as_index(layout.base_pos[2:3]), as_index(layout.base_quat)
-        joint_pos, joint_vel = as_index(layout.joint_pos), as_index(layout.joint_vel)
-        lin_vel, ang_vel = as_index(layout.base_lin_vel), as_index(layout.base_ang_vel)
-        self._fns: dict[str, PartFn] = {
-            "base_height": lambda q, v, g: q[..., z],
-            "base_rpy": lambda q, v, g: quat_to_rpy(q[..., quat]),
-            "joint_pos": lambda q, v, g: q[..., joint_pos],
-            "base_lin_vel": lambda q, v, g: v[..., lin_vel],
-            "base_ang_vel": lambda q, v, g: v[..., ang_vel],
-            "joint_vel": lambda q, v, g: v[..., joint_vel],
-            "goal": lambda q, v, g: g,
-        }
+        self.noise = noise
+        self._terms = [OBSERVATION_TERMS.get(part).compute for part in self.parts]
         self.slices: dict[str, slice] = {}
         start = 0
         for part in self.parts:
-            self.slices[part] = slice(start, start + sizes[part])
-            start += sizes[part]
+            size = OBSERVATION_TERMS.get(part).size(sizes)
+            self.slices[part] = slice(start, start + size)
+            start += size
         self.dim = start
-        self.goal_dim = goal_dim
+        self.goal_dim = sizes.goal_dim
 
-    def __call__(self, qpos: np.ndarray, qvel: np.ndarray, goal: np.ndarray | None = None) -> np.ndarray:
-        qpos = np.asarray(qpos, dtype=float)
-        qvel = np.asarray(qvel, dtype=float)
-        lead = qpos.shape[:-1]
-        if qpos.shape[-1] != self._layout.nq or qvel.shape[:-1] != lead or qvel.shape[-1] != self._layout.nv:
-            raise ValueError(
-                f"expected qpos (..., {self._layout.nq}) and qvel (..., {self._layout.nv}) with the same "
-                f"leading shape, got {qpos.shape} and {qvel.shape}"
-            )
-        if "goal" in self.slices:
-            if goal is None:
-                raise ValueError(f"this observation includes a goal of size {self.goal_dim}; pass goal=")
-            goal = np.asarray(goal, dtype=float)
-            if goal.shape != lead + (self.goal_dim,):
-                goal = np.broadcast_to(goal, lead + (self.goal_dim,))
-        out = np.empty(lead + (self.dim,))
-        for part in self.parts:
-            out[..., self.slices[part]] = self._fns[part](qpos, qvel, goal)
+    def __call__(self, view: StateView, rngs: list[np.random.Generator] | None = None) -> np.ndarray:
+        """(N, dim) observations of a view; noise is drawn from the worlds' ``rngs`` if given."""
+        out = np.empty((view.n, self.dim))
+        for part, term in zip(self.parts, self._terms):
+            out[:, self.slices[part]] = term(view)
+        if rngs is not None and self.noise:
+            for part, std in self.noise.items():
+                block = self.slices[part]
+                width = block.stop - block.start
+                out[:, block] += np.stack([rng.normal(0.0, std, width) for rng in rngs])
         return out
 
     def mask(self, parts: tuple[str, ...]) -> np.ndarray:
@@ -92,3 +210,7 @@ class Observation:
                 raise ValueError(f"observation has no part {part!r}; it has {list(self.parts)}")
             keep[self.slices[part]] = True
         return keep
+
+
+def observation_sizes(robot: RobotSpec, goal_dim: int) -> ObsSizes:
+    return ObsSizes(robot.n_joints, len(robot.feet), goal_dim, robot.n_joints)

@@ -1,15 +1,15 @@
-"""Where each robot quantity lives in ``qpos``/``qvel``, read from the compiled model by name,
-and the quaternion maths every piece shares (MuJoCo order w, x, y, z)."""
+"""Where each robot quantity lives in ``qpos``/``qvel``, read from the compiled model by name
+(quaternion maths: :mod:`mushroom_loco.rotations`)."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
 from mushroom_loco.robots import RobotSpec
+from mushroom_loco.robots.spec import FREE_NQ, FREE_NV
 
 
 @dataclass(frozen=True)
@@ -47,31 +47,20 @@ class StateLayout:
             nv=model.nv,
         )
 
-
-def quat_to_rpy(quat: np.ndarray) -> np.ndarray:
-    """Roll, pitch, yaw (intrinsic z-y-x) of quaternions (..., 4) in w, x, y, z order.
-
-    One implementation (scalar ``math``) for single states, batches and datasets alike, so a
-    batched world, a single env and a dataset row give bit-identical observations; for one
-    state per control step it is also ~10x cheaper than numpy ufuncs.
-    """
-    if quat.ndim == 1:
-        return np.array(_rpy_scalar(*quat.tolist()))
-    flat = quat.reshape(-1, 4).tolist()
-    return np.array([_rpy_scalar(*q) for q in flat]).reshape(quat.shape[:-1] + (3,))
-
-
-def _rpy_scalar(w: float, x: float, y: float, z: float) -> tuple[float, float, float]:
-    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    pitch = math.asin(min(1.0, max(-1.0, 2.0 * (w * y - z * x))))
-    yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    return roll, pitch, yaw
-
-
-def roll_pitch(quat: np.ndarray) -> tuple[float, float]:
-    """Roll and pitch of one quaternion, as floats (the fall check's hot path)."""
-    roll, pitch, _ = _rpy_scalar(*quat.tolist())
-    return roll, pitch
+    @classmethod
+    def floating_base(cls, n_joints: int) -> StateLayout:
+        """The free joint first, then ``n_joints`` hinges in spec order: the dataset format's
+        layout, and what :meth:`from_model` gives for a model of one floating-base robot."""
+        return cls(
+            base_pos=np.arange(0, 3),
+            base_quat=np.arange(3, FREE_NQ),
+            base_lin_vel=np.arange(0, 3),
+            base_ang_vel=np.arange(3, FREE_NV),
+            joint_pos=np.arange(FREE_NQ, FREE_NQ + n_joints),
+            joint_vel=np.arange(FREE_NV, FREE_NV + n_joints),
+            nq=FREE_NQ + n_joints,
+            nv=FREE_NV + n_joints,
+        )
 
 
 def as_index(indices: np.ndarray) -> slice | np.ndarray:
@@ -80,10 +69,3 @@ def as_index(indices: np.ndarray) -> slice | np.ndarray:
     if len(indices) and np.array_equal(indices, np.arange(indices[0], indices[0] + len(indices))):
         return slice(int(indices[0]), int(indices[0]) + len(indices))
     return indices
-
-
-def quat_to_matrix(quat: np.ndarray) -> np.ndarray:
-    """3×3 rotation matrix of a unit quaternion (w, x, y, z), via MuJoCo's own function."""
-    out = np.zeros(9)
-    mujoco.mju_quat2Mat(out, np.asarray(quat, dtype=float))
-    return out.reshape(3, 3)

@@ -6,7 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mushroom_loco.environments.state import StateLayout, as_index, quat_to_rpy, roll_pitch
+from mushroom_loco.environments.state import StateLayout, as_index
+from mushroom_loco.rotations import quat_to_rpy, roll_pitch
 
 
 @dataclass(frozen=True)
