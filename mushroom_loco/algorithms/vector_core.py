@@ -58,12 +58,21 @@ class TransitionBuffer:
                     last[:, i].copy(),
                 )
             )
-        info = {key: np.stack(values).T.reshape(-1).tolist() for key, values in self.info.items()}
+        info = {key: _world_major(np.stack(values)) for key, values in self.info.items()}
         return dataset, info
 
     def clear(self) -> None:
         self.size = 0
         self.info = defaultdict(list)
+
+
+def _world_major(values: np.ndarray) -> list:
+    """(T, N, ...) info values as a list in the dataset's order (world 0's steps first)."""
+    return (
+        list(np.swapaxes(values, 0, 1).reshape((-1,) + values.shape[2:]))
+        if values.ndim > 2
+        else (values.T.reshape(-1).tolist())
+    )
 
 
 def draw_actions(agent, states: np.ndarray, act_dim: int) -> np.ndarray:
@@ -97,6 +106,7 @@ class VectorCore:
         self.agent = agent
         self.env = env
         self.callbacks_fit = callbacks_fit or []
+        self.global_step = 0  # environment steps collected by learn(), handed to the env's hooks
         self._obs_dim = env.info.observation_space.shape[0]
         self._act_dim = env.info.action_space.shape[0]
 
@@ -113,6 +123,8 @@ class VectorCore:
         with tqdm(total=n_steps, disable=quiet, dynamic_ncols=True, leave=False) as bar:
             for _ in range(-(-n_steps // n)):
                 states, episode_steps = self._step(states, episode_steps, buffer)
+                self.global_step += n
+                self.env.set_training_progress(global_step=self.global_step)
                 bar.update(n)
                 if buffer.size == steps_per_fit:
                     dataset, info = buffer.to_dataset()
