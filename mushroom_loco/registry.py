@@ -1,5 +1,5 @@
-"""One registry helper for every name lookup (robots, environments): duplicates are refused
-and an unknown name raises an error that lists the valid ones."""
+"""One registry helper for every name lookup (robots, environments, algorithms, backends, ...):
+duplicates are refused and an unknown name raises an error that lists the valid ones."""
 
 from __future__ import annotations
 
@@ -9,8 +9,12 @@ from typing import Generic, TypeVar
 T = TypeVar("T")
 
 
-class UnknownNameError(KeyError):
-    """An unknown registry name; the message lists the registered ones."""
+class UnknownNameError(KeyError, ValueError):
+    """An unknown registry name; the message lists the registered ones.
+
+    Both a failed lookup (``KeyError``) and a bad argument value (``ValueError``), so code that
+    validates its arguments with ``except ValueError`` catches it too.
+    """
 
     def __str__(self) -> str:  # KeyError would wrap the message in quotes
         return str(self.args[0])

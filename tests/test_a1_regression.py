@@ -41,6 +41,7 @@ def test_every_batched_world_replays_the_record(case, record):
         np.testing.assert_array_equal(got[key], expected[key], err_msg=f"{case}: batched {key}")
 
 
+@pytest.mark.learning
 def test_thesis_experiment_gives_the_recorded_curve(tmp_path):
     import csv
 

@@ -31,7 +31,7 @@ from mushroom_loco.datasets import (
     velocity_consistency,
 )
 from mushroom_loco.datasets import io as dataset_io
-from mushroom_loco.datasets.quaternion import quat_multiply, quat_to_rotvec, wxyz_to_xyzw, xyzw_to_wxyz
+from mushroom_loco.rotations import quat_multiply, quat_to_rotvec, wxyz_to_xyzw, xyzw_to_wxyz
 
 LEGS = ("FR", "FL", "RR", "RL")
 JOINT_NAMES = tuple(f"{leg}_{part}_joint" for leg in LEGS for part in ("hip", "thigh", "calf"))

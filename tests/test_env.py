@@ -9,7 +9,6 @@ from mushroom_rl.algorithms.actor_critic import PPO
 from mushroom_rl.core import Core, Environment
 from mushroom_rl.policy import GaussianTorchPolicy
 
-from mushroom_loco.rotations import quat_multiply, quat_to_rpy
 from mushroom_loco.environments import (
     A1_TASKS,
     EIGHT_DIRECTIONS,
@@ -22,6 +21,7 @@ from mushroom_loco.environments import (
     UnknownEnvironmentError,
 )
 from mushroom_loco.environments.rendering import write_video
+from mushroom_loco.rotations import quat_multiply, quat_to_rpy
 
 
 class MLP(nn.Module):
@@ -77,6 +77,7 @@ def test_mdp_info_matches_thesis_and_observation():
     assert info["tracking_reward"] == pytest.approx(np.exp(-np.sum((np.array([0.51, 0.0]) - v) ** 2)))
 
 
+@pytest.mark.learning
 def test_stock_core_and_ppo_learn_2000_steps():
     torch.manual_seed(0)
     env = LocoEnv.make("UnitreeA1.straight.torque", seed=0, reward={"velocity_tracking": 1.0})

@@ -6,7 +6,7 @@ import pytest
 
 from mushroom_loco.datasets import TrajectoryDataset, load_dataset, save_dataset, to_transitions, validate
 from mushroom_loco.environments import DirectionSpeedGoal, LocoEnv
-from mushroom_loco.environments.state import quat_to_rpy
+from mushroom_loco.rotations import quat_to_rpy
 
 
 def record(env, n_steps, rng):

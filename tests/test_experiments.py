@@ -1,7 +1,9 @@
 """The thesis study pipeline: experiment runs write, checkpoint and resume; launcher grids and SLURM
 scripts; seed-averaged plots and tables from results folders; clear errors for bad folders."""
 
+import dataclasses
 import importlib.util
+import inspect
 import json
 import os
 import signal
@@ -14,6 +16,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
+from mushroom_loco.algorithms import DiscriminatorConfig
+from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig
 from mushroom_loco.datasets import save_dataset
 from mushroom_loco.experiments.imitation import experiment, read_metrics
 from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate
@@ -26,7 +30,8 @@ TINY = dict(
     n_steps_per_fit=400,
     n_eval_episodes=2,
     n_envs=2,
-    actor_hidden="16",
+    policy_actor_hidden="16",
+    policy_critic_hidden="16",
     disc_hidden="16",
     disc_batch_size=64,
     disc_fit_every=1,
@@ -41,6 +46,7 @@ def expert_path(tmp_path_factory):
     return save_dataset(dataset, tmp_path_factory.mktemp("expert") / "expert.npz")
 
 
+@pytest.mark.learning
 def test_two_epoch_run_writes_metrics_checkpoints_and_done(expert_path, tmp_path):
     last = experiment(
         dataset_path=str(expert_path),
@@ -75,11 +81,30 @@ def test_two_epoch_run_writes_metrics_checkpoints_and_done(expert_path, tmp_path
     assert again["epoch"] == 2.0  # done: returns the last row without training
 
 
+def test_hyper_parameters_are_the_config_fields_on_the_command_line_too():
+    params = inspect.signature(experiment).parameters
+    for prefix, config in (("policy_", PolicyOptimizerConfig), ("disc_", DiscriminatorConfig)):
+        for field in dataclasses.fields(config):
+            assert prefix + field.name in params, prefix + field.name
+    assert params["policy_std_0"].default == 0.5  # the thesis's, not the config's 1.0
+    assert params["policy_actor_hidden"].default == "512,256" and params["disc_lr"].default == 5e-5
+    help_text = subprocess.run(
+        [sys.executable, "-m", "mushroom_loco.experiments.imitation", "--help"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    assert "--policy_actor_hidden" in help_text and "--disc_info_constraint" in help_text
+    with pytest.raises(TypeError, match="policy_actor_hidden"):  # a config field without its prefix
+        experiment(actor_hidden="16")
+
+
 def test_unknown_best_metric_raises(expert_path, tmp_path):
     with pytest.raises(ValueError, match="best_metric"):
         experiment(dataset_path=str(expert_path), best_metric="J", results_dir=str(tmp_path), **TINY)
 
 
+@pytest.mark.learning
 def test_killed_run_resumes_from_its_last_checkpoint(expert_path, tmp_path):
     args = [
         sys.executable,
@@ -132,7 +157,7 @@ def test_launcher_test_mode_builds_grid_and_slurm_scripts(tmp_path, capsys):
     assert len(scripts) == 14 * 5 and printed.count("sbatch ") == 70  # 14 configurations × 5 seeds
     text = "\n".join(script.read_text() for script in scripts)
     assert "mushroom_loco/experiments/imitation.py" in text
-    assert "--env_name UnitreeA1.8dir_any_yaw.torque" in text and "--info_constraint 0.1" in text
+    assert "--env_name UnitreeA1.8dir_any_yaw.torque" in text and "--disc_info_constraint 0.1" in text
     assert "--n_steps_per_epoch 100000" in text and "--seed 4" in text
     with pytest.raises(ValueError, match="unknown grid"):
         load_launcher().grid("everything")
@@ -203,16 +228,23 @@ def test_missing_or_corrupt_results_give_clear_messages(tmp_path, capsys):
     assert err.startswith("error:") and "Traceback" not in err
 
 
+@pytest.mark.learning
 def test_same_seed_gives_identical_curves(expert_path, tmp_path):
+    n_epochs = 2
     runs = []
     for name in ("a", "b"):
         experiment(
-            dataset_path=str(expert_path), n_epochs=2, seed=1, results_dir=str(tmp_path / name), **TINY
+            dataset_path=str(expert_path), n_epochs=n_epochs, seed=1, results_dir=str(tmp_path / name), **TINY
         )
         runs.append(read_metrics(tmp_path / name / "1"))
-    for row_a, row_b in zip(*runs):
-        row_a.pop("wall_time"), row_b.pop("wall_time")
-        assert row_a == row_b
+    assert [len(rows) for rows in runs] == [n_epochs, n_epochs]  # zip would hide a short run
+    columns = list(runs[0][0])
+    assert list(runs[1][0]) == columns and "wall_time" in columns and "disc_loss" in columns
+    for column in columns:
+        if column == "wall_time":  # the only column that may differ between identical runs
+            continue
+        a, b = (np.array([row[column] for row in rows]) for rows in runs)
+        np.testing.assert_array_equal(a, b, err_msg=column)
 
 
 def test_state_action_imitation_refuses_actions_of_another_control_mode(expert_path, tmp_path):

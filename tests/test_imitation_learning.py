@@ -33,6 +33,7 @@ def mean_return(agent, env, n_episodes=20):
     return float(np.mean(compute_J(Core(agent, env).evaluate(n_episodes=n_episodes, quiet=True), 1.0)))
 
 
+@pytest.mark.learning
 @pytest.mark.parametrize("algo", [GAIL, GAILfO])
 def test_gail_ppo_recovers_80_percent_of_the_expert(algo):
     torch.manual_seed(0)

@@ -19,7 +19,8 @@ from mushroom_loco.expert_generation.convex_mpc import (
     discretize,
 )
 from mushroom_loco.expert_generation.force_qp import SingleStepForceQP
-from mushroom_loco.expert_generation.stance_qp import BodyState, RobotParams, StanceQPError, rot_z, skew
+from mushroom_loco.expert_generation.stance_qp import BodyState, RobotParams, StanceQPError, skew
+from mushroom_loco.rotations import rotation_matrix_z
 
 MASS = 12.45
 INERTIA = np.diag([0.0159, 0.0378, 0.0457])
@@ -86,7 +87,7 @@ def yaw_torque(forces: np.ndarray, feet: np.ndarray = FEET) -> float:
 @pytest.mark.parametrize("which", ["mpc", "qp"])
 @pytest.mark.parametrize("yaw", [0.0, 1.0])
 def test_standing_still_carries_the_weight(params, which, yaw):
-    state, feet = standing(yaw), FEET @ rot_z(yaw).T
+    state, feet = standing(yaw), FEET @ rotation_matrix_z(yaw).T
     forces = mpc_forces(params, state, feet) if which == "mpc" else qp_forces(params, state, feet=feet)
     assert forces.shape == (4, 3)
     assert abs(forces[:, 2].sum() - WEIGHT) <= 0.02 * WEIGHT
@@ -145,8 +146,8 @@ def test_mpc_reference_yaw_is_unwrapped(params):
     state = standing(yaw)
     ref = reference(state)
     ref[:, 2] = -np.pi + 0.01
-    forces = mpc_forces(params, state, FEET @ rot_z(yaw).T, ref=ref)
-    assert 0 < yaw_torque(forces, FEET @ rot_z(yaw).T) < 2.0
+    forces = mpc_forces(params, state, FEET @ rotation_matrix_z(yaw).T, ref=ref)
+    assert 0 < yaw_torque(forces, FEET @ rotation_matrix_z(yaw).T) < 2.0
 
 
 def test_mpc_plain_force_regulariser_option(params):
@@ -168,7 +169,7 @@ def test_skew_is_cross_product():
 def test_discrete_dynamics_match_euler_integration(params):
     rng = np.random.default_rng(1)
     yaw = 0.7
-    a, b = continuous_dynamics(yaw, FEET @ rot_z(yaw).T, MASS, INERTIA)
+    a, b = continuous_dynamics(yaw, FEET @ rotation_matrix_z(yaw).T, MASS, INERTIA)
     x0 = np.concatenate([rng.normal(scale=0.1, size=12), [9.81]])
     u = rng.normal(scale=10.0, size=12) + np.tile([0, 0, WEIGHT / 4], 4)
 

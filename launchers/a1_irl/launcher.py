@@ -18,6 +18,8 @@ from itertools import product
 
 from experiment_launcher import Launcher
 
+from mushroom_loco.registry import Registry
+
 EXPERIMENT_MODULE = "mushroom_loco.experiments.imitation"
 FULL = dict(
     n_epochs=300, n_steps_per_epoch=100_000, n_steps_per_fit=1000, n_eval_episodes=25, expert_samples=50_000
@@ -27,29 +29,36 @@ QUICK = dict(
 )
 
 
+# grid name -> its experiment configurations; keys ending in ``__`` become result sub-folders
+GRIDS: Registry[list[dict]] = Registry("grid")
+GRIDS.register(
+    "control",
+    [
+        dict(control__=c, algorithm__=a, env_name=f"UnitreeA1.straight.{c}")
+        for c, a in product(("torque", "position"), ("GAILfO", "VAILfO"))
+    ],
+)
+GRIDS.register(
+    "state_only",
+    [dict(algorithm__=a, env_name="UnitreeA1.straight.torque") for a in ("GAIL", "VAIL", "GAILfO", "VAILfO")],
+)
+GRIDS.register(
+    "tasks",
+    [
+        dict(
+            task__=t,
+            algorithm__=a,
+            env_name=f"UnitreeA1.{t}.torque",
+            disc_info_constraint=1.0 if t == "straight" else 0.1,
+        )
+        for t, a in product(("straight", "8dir", "8dir_any_yaw"), ("GAILfO", "VAILfO"))
+    ],
+)
+
+
 def grid(name: str) -> list[dict]:
-    """Experiment configurations of one grid; keys ending in ``__`` become result sub-folders."""
-    if name == "control":
-        return [
-            dict(control__=c, algorithm__=a, env_name=f"UnitreeA1.straight.{c}")
-            for c, a in product(("torque", "position"), ("GAILfO", "VAILfO"))
-        ]
-    if name == "state_only":
-        return [
-            dict(algorithm__=a, env_name="UnitreeA1.straight.torque")
-            for a in ("GAIL", "VAIL", "GAILfO", "VAILfO")
-        ]
-    if name == "tasks":
-        return [
-            dict(
-                task__=t,
-                algorithm__=a,
-                env_name=f"UnitreeA1.{t}.torque",
-                info_constraint=1.0 if t == "straight" else 0.1,
-            )
-            for t, a in product(("straight", "8dir", "8dir_any_yaw"), ("GAILfO", "VAILfO"))
-        ]
-    raise ValueError(f"unknown grid {name!r}; expected control, state_only, tasks or all")
+    """Experiment configurations of one grid (a fresh copy of each, so callers may change them)."""
+    return [dict(config) for config in GRIDS.get(name)]
 
 
 def build_launcher(
@@ -73,7 +82,7 @@ def build_launcher(
         use_timestamp=use_timestamp,
     )
     schedule = QUICK if quick else FULL
-    for name in ("control", "state_only", "tasks") if grid_name == "all" else (grid_name,):
+    for name in GRIDS.names() if grid_name == "all" else (grid_name,):
         for config in grid(name):
             launcher.add_experiment(grid__=name, **config, **schedule)
     return launcher
@@ -83,7 +92,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--grid", default="all", help="control, state_only, tasks or all")
+    parser.add_argument("--grid", default="all", help=f"{', '.join(GRIDS.names())} or all")
     parser.add_argument("--local", action="store_true", help="run with joblib here instead of SLURM")
     parser.add_argument("--test", action="store_true", help="build the grid and scripts, run/submit nothing")
     parser.add_argument("--quick", action="store_true", help="short schedule for a smoke run")

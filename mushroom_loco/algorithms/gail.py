@@ -38,8 +38,10 @@ from mushroom_loco.algorithms.policy_optimizers import (
     policy_optimizer_state,
     sample_gaussian_policy,
 )
+from mushroom_loco.registry import Registry
 
-AGENT_CLASSES: dict[str, type[AdversarialImitation]] = {}
+# Every concrete agent class by name, for loading checkpoints (filled by ``__init_subclass__``).
+AGENT_CLASSES: Registry[type[AdversarialImitation]] = Registry("agent class")
 
 
 class AdversarialImitation(Agent):
@@ -60,7 +62,7 @@ class AdversarialImitation(Agent):
 
     def __init_subclass__(cls, **kwargs) -> None:
         super().__init_subclass__(**kwargs)
-        AGENT_CLASSES[cls.__name__] = cls
+        AGENT_CLASSES.register(cls.__name__, cls)
 
     def __init__(
         self,
@@ -165,7 +167,7 @@ class AdversarialImitation(Agent):
     def load(cls, path: str | Path, demonstrations: Demonstrations | None = None) -> AdversarialImitation:
         """Rebuild a saved agent; pass the demonstrations to continue training it."""
         payload = load_checkpoint(path, None if cls is AdversarialImitation else cls.__name__)
-        agent_cls = AGENT_CLASSES[payload["agent_class"]]
+        agent_cls = AGENT_CLASSES.get(payload["agent_class"])
         agent = agent_cls(
             mdp_info_from_state(payload["mdp_info"]),
             demonstrations,

@@ -5,17 +5,20 @@ from __future__ import annotations
 import torch
 import torch.nn as nn
 
-ACTIVATIONS = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}
+from mushroom_loco.registry import Registry
+
+ACTIVATIONS: Registry[type[nn.Module]] = Registry("activation")
+for _name, _module in (("tanh", nn.Tanh), ("relu", nn.ReLU), ("elu", nn.ELU), ("leaky_relu", nn.LeakyReLU)):
+    ACTIVATIONS.register(_name, _module)
 
 
 def mlp(n_input: int, n_output: int, hidden: tuple[int, ...], activation: str = "tanh") -> nn.Sequential:
     """Linear → activation blocks, then a linear output layer (no output activation)."""
-    if activation not in ACTIVATIONS:
-        raise ValueError(f"unknown activation {activation!r}; expected one of {sorted(ACTIVATIONS)}")
+    activation_cls = ACTIVATIONS.get(activation)
     layers: list[nn.Module] = []
     sizes = (n_input, *hidden)
     for n_in, n_out in zip(sizes[:-1], sizes[1:]):
-        layers += [nn.Linear(n_in, n_out), ACTIVATIONS[activation]()]
+        layers += [nn.Linear(n_in, n_out), activation_cls()]
     layers.append(nn.Linear(sizes[-1], n_output))
     return nn.Sequential(*layers)
 

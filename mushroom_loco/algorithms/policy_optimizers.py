@@ -9,6 +9,7 @@ networks [512, 256], critic lr 1e-4, GAE λ 0.95.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -19,8 +20,10 @@ from mushroom_rl.core import Agent, MDPInfo
 from mushroom_rl.policy import GaussianTorchPolicy
 
 from mushroom_loco.algorithms.networks import MLPNetwork
+from mushroom_loco.registry import Registry
 
-POLICY_OPTIMIZERS = ("trpo", "ppo")
+# kind -> builder(mdp_info, policy, critic_params, critic_fit_params, config)
+POLICY_OPTIMIZERS: Registry[Callable[..., Agent]] = Registry("policy optimizer")
 
 
 @dataclass(frozen=True)
@@ -53,8 +56,7 @@ class PolicyOptimizerConfig:
     eps_ppo: float = 0.2
 
     def __post_init__(self) -> None:
-        if self.kind not in POLICY_OPTIMIZERS:
-            raise ValueError(f"unknown policy optimizer {self.kind!r}; expected one of {POLICY_OPTIMIZERS}")
+        POLICY_OPTIMIZERS.get(self.kind)  # an unknown kind fails here, listing the valid ones
         object.__setattr__(self, "actor_hidden", tuple(int(h) for h in self.actor_hidden))
         object.__setattr__(self, "critic_hidden", tuple(int(h) for h in self.critic_hidden))
 
@@ -86,19 +88,37 @@ def build_policy_optimizer(mdp_info: MDPInfo, config: PolicyOptimizerConfig) -> 
         optimizer={"class": torch.optim.Adam, "params": {"lr": config.critic_lr}},
     )
     critic_fit = {"n_epochs": config.critic_epochs}
-    if config.kind == "trpo":
-        return TRPO(
-            mdp_info,
-            policy,
-            critic_params,
-            ent_coeff=config.ent_coeff,
-            max_kl=config.max_kl,
-            lam=config.lam,
-            n_epochs_line_search=config.n_epochs_line_search,
-            n_epochs_cg=config.n_epochs_cg,
-            cg_damping=config.cg_damping,
-            critic_fit_params=critic_fit,
-        )
+    return POLICY_OPTIMIZERS.get(config.kind)(mdp_info, policy, critic_params, critic_fit, config)
+
+
+def _trpo(
+    mdp_info: MDPInfo,
+    policy: GaussianTorchPolicy,
+    critic_params: dict,
+    critic_fit: dict,
+    config: PolicyOptimizerConfig,
+) -> TRPO:
+    return TRPO(
+        mdp_info,
+        policy,
+        critic_params,
+        ent_coeff=config.ent_coeff,
+        max_kl=config.max_kl,
+        lam=config.lam,
+        n_epochs_line_search=config.n_epochs_line_search,
+        n_epochs_cg=config.n_epochs_cg,
+        cg_damping=config.cg_damping,
+        critic_fit_params=critic_fit,
+    )
+
+
+def _ppo(
+    mdp_info: MDPInfo,
+    policy: GaussianTorchPolicy,
+    critic_params: dict,
+    critic_fit: dict,
+    config: PolicyOptimizerConfig,
+) -> PPO:
     return PPO(
         mdp_info,
         policy,
@@ -111,6 +131,10 @@ def build_policy_optimizer(mdp_info: MDPInfo, config: PolicyOptimizerConfig) -> 
         ent_coeff=config.ent_coeff,
         critic_fit_params=critic_fit,
     )
+
+
+POLICY_OPTIMIZERS.register("trpo", _trpo)
+POLICY_OPTIMIZERS.register("ppo", _ppo)
 
 
 def policy_optimizer_state(agent: Agent) -> dict:

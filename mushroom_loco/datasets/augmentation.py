@@ -11,9 +11,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from mushroom_loco.environments.state import as_index
+from mushroom_loco.rotations import quat_multiply, rotation_matrix_z, yaw_quaternion
+
 from .format import DatasetError, TrajectoryDataset
 from .operations import concatenate
-from .quaternion import quat_multiply, rotation_matrix_z, yaw_quaternion
 from .validation import validate
 
 DIRECTION_GOALS = ("cos_direction", "sin_direction")
@@ -28,11 +30,13 @@ def rotate_yaw(dataset: TrajectoryDataset, angle: float) -> TrajectoryDataset:
     validate(dataset, velocity_tolerance=None)
     angle = float(angle)
     rot = rotation_matrix_z(angle)
+    layout = dataset.layout
+    pos, quat, lin_vel = (as_index(i) for i in (layout.base_pos, layout.base_quat, layout.base_lin_vel))
     qpos = dataset.qpos.copy()
     qvel = dataset.qvel.copy()
-    qpos[:, :3] = dataset.qpos[:, :3] @ rot.T
-    qpos[:, 3:7] = quat_multiply(yaw_quaternion(angle), dataset.qpos[:, 3:7])
-    qvel[:, :3] = dataset.qvel[:, :3] @ rot.T
+    qpos[:, pos] = dataset.qpos[:, pos] @ rot.T
+    qpos[:, quat] = quat_multiply(yaw_quaternion(angle), dataset.qpos[:, quat])
+    qvel[:, lin_vel] = dataset.qvel[:, lin_vel] @ rot.T
 
     feet_pos = None
     if dataset.feet_pos is not None:

@@ -12,6 +12,9 @@ from typing import Any
 
 import numpy as np
 
+from mushroom_loco.environments.state import StateLayout
+from mushroom_loco.robots.spec import FREE_NQ
+
 FORMAT_VERSION = 1
 
 REQUIRED_ARRAYS = ("qpos", "qvel", "split_points")
@@ -23,10 +26,6 @@ FILE_KEYS = frozenset(REQUIRED_ARRAYS + OPTIONAL_FIELDS + ("metadata", "last"))
 
 REQUIRED_METADATA = ("format_version", "robot", "joint_names", "frequency", "source")
 ACTION_MODES = ("torque", "position")
-
-# Size of the MuJoCo free joint in qpos (x y z qw qx qy qz) and qvel (v_world, w_body).
-FREE_NQ = 7
-FREE_NV = 6
 
 
 class DatasetError(ValueError):
@@ -85,6 +84,11 @@ class TrajectoryDataset:
     def goal_names(self) -> tuple[str, ...] | None:
         names = self.metadata.get("goal_names")
         return None if names is None else tuple(names)
+
+    @property
+    def layout(self) -> StateLayout:
+        """Where base and hinges live in qpos/qvel: the free joint first, then the joints."""
+        return StateLayout.floating_base(self.qpos.shape[1] - FREE_NQ)
 
     @property
     def n_trajectories(self) -> int:

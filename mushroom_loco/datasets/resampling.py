@@ -13,8 +13,11 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.spatial.transform import Rotation, RotationSpline
 
+from mushroom_loco.environments.state import StateLayout, as_index
+from mushroom_loco.robots.spec import FREE_NQ
+from mushroom_loco.rotations import wxyz_to_xyzw, xyzw_to_wxyz
+
 from .format import DatasetError, TrajectoryDataset
-from .quaternion import wxyz_to_xyzw, xyzw_to_wxyz
 from .validation import validate
 
 # Arrays interpolated with a cubic spline (qpos is handled apart for its quaternion).
@@ -81,10 +84,12 @@ def _spline(values: np.ndarray, t_old: np.ndarray, t_new: np.ndarray) -> np.ndar
 
 
 def _resample_qpos(qpos: np.ndarray, t_old: np.ndarray, t_new: np.ndarray) -> np.ndarray:
+    layout = StateLayout.floating_base(qpos.shape[1] - FREE_NQ)
+    pos, quat, joints = (as_index(i) for i in (layout.base_pos, layout.base_quat, layout.joint_pos))
     out = np.empty((len(t_new), qpos.shape[1]))
-    out[:, :3] = _spline(qpos[:, :3], t_old, t_new)
-    out[:, 7:] = _spline(qpos[:, 7:], t_old, t_new)
-    out[:, 3:7] = interpolate_quaternions(qpos[:, 3:7], t_old, t_new)
+    out[:, pos] = _spline(qpos[:, pos], t_old, t_new)
+    out[:, joints] = _spline(qpos[:, joints], t_old, t_new)
+    out[:, quat] = interpolate_quaternions(qpos[:, quat], t_old, t_new)
     return out
 
 

@@ -13,16 +13,17 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from mushroom_loco.environments.state import StateLayout, as_index
+from mushroom_loco.robots.spec import FREE_NQ, FREE_NV
+from mushroom_loco.rotations import quat_conjugate, quat_multiply, quat_to_rotvec
+
 from .format import (
     ACTION_MODES,
     FORMAT_VERSION,
-    FREE_NQ,
-    FREE_NV,
     REQUIRED_METADATA,
     DatasetError,
     TrajectoryDataset,
 )
-from .quaternion import quat_conjugate, quat_multiply, quat_to_rotvec
 
 QUATERNION_NORM_TOLERANCE = 1e-5
 VELOCITY_GROUPS = ("base linear", "base angular", "joints")
@@ -68,7 +69,7 @@ def validate(
                 f"resample it with mushroom_loco.datasets.resample(dataset, {expected})",
             )
     _check_finite(dataset)
-    _check_quaternions(dataset.qpos)
+    _check_quaternions(dataset.qpos, dataset.layout)
     if velocity_tolerance is not None:
         _check_velocities(dataset, float(velocity_tolerance))
 
@@ -271,8 +272,8 @@ def _check_finite(ds: TrajectoryDataset) -> None:
             )
 
 
-def _check_quaternions(qpos: np.ndarray) -> None:
-    norms = np.linalg.norm(qpos[:, 3:7], axis=1)
+def _check_quaternions(qpos: np.ndarray, layout: StateLayout) -> None:
+    norms = np.linalg.norm(qpos[:, as_index(layout.base_quat)], axis=1)
     bad = np.abs(norms - 1.0) > QUATERNION_NORM_TOLERANCE
     if bad.any():
         row = int(np.flatnonzero(bad)[0])
@@ -294,15 +295,24 @@ def finite_difference_velocity(qpos: np.ndarray, frequency: float) -> np.ndarray
     of ``q_t^-1 ⊗ q_t+1`` (MuJoCo's free-joint convention); joints: plain difference.
     """
     qpos = np.asarray(qpos, dtype=np.float64)
-    lin = np.diff(qpos[:, :3], axis=0)
-    rel = quat_multiply(quat_conjugate(qpos[:-1, 3:7]), qpos[1:, 3:7])
-    ang = quat_to_rotvec(rel)
-    joints = np.diff(qpos[:, FREE_NQ:], axis=0)
-    return np.concatenate([lin, ang, joints], axis=1) * float(frequency)
+    layout = StateLayout.floating_base(qpos.shape[1] - FREE_NQ)
+    pos, quat, joints = (as_index(i) for i in (layout.base_pos, layout.base_quat, layout.joint_pos))
+    fd = np.empty((max(len(qpos) - 1, 0), layout.nv))
+    fd[:, as_index(layout.base_lin_vel)] = np.diff(qpos[:, pos], axis=0)
+    fd[:, as_index(layout.base_ang_vel)] = quat_to_rotvec(
+        quat_multiply(quat_conjugate(qpos[:-1, quat]), qpos[1:, quat])
+    )
+    fd[:, as_index(layout.joint_vel)] = np.diff(qpos[:, joints], axis=0)
+    return fd * float(frequency)
 
 
-def _group_slices(nv: int) -> dict[str, slice]:
-    return {"base linear": slice(0, 3), "base angular": slice(3, 6), "joints": slice(6, nv)}
+def _velocity_groups(layout: StateLayout) -> dict[str, np.ndarray]:
+    """qvel indices of each group whose consistency is checked apart."""
+    return {
+        "base linear": layout.base_lin_vel,
+        "base angular": layout.base_ang_vel,
+        "joints": layout.joint_vel,
+    }
 
 
 def _velocity_errors(ds: TrajectoryDataset) -> list[tuple[int, str, float, float]]:
@@ -318,9 +328,10 @@ def _velocity_errors(ds: TrajectoryDataset) -> list[tuple[int, str, float, float
         if stop - start < 3:
             continue
         fd, vmid = fd_all[start : stop - 1], vmid_all[start : stop - 1]
-        for group, cols in _group_slices(qvel.shape[1]).items():
-            if cols.stop <= cols.start:
+        for group, indices in _velocity_groups(ds.layout).items():
+            if not len(indices):
                 continue
+            cols = as_index(indices)
             e = fd[:, cols] - vmid[:, cols]
             v = vmid[:, cols]
             ref = math.sqrt(float(np.mean(v * v)))

@@ -133,7 +133,7 @@ class LocoEnv(Environment):
         action = self.core.check_action(action)
         if action.ndim != 1:
             raise ActionError(f"expected an action of shape {action.shape[-1:]}, got {action.shape}")
-        obs, reward, absorbing, info = self.core.step_all(action[None])
+        obs, reward, absorbing, info = self.core.step_checked(action[None])
         return (
             obs[0],
             float(reward[0]),
@@ -242,5 +242,4 @@ class LocoEnv(Environment):
 
 def _item(value: np.ndarray):
     """World 0's entry: a Python scalar for scalar entries, an array for vector ones."""
-    entry = value[0]
-    return entry.item() if np.ndim(entry) == 0 else entry
+    return value.item(0) if value.ndim == 1 else value[0]

@@ -67,7 +67,7 @@ class TorqueControl(ControlMode):
         actuator.ctrllimited = True
 
     def ctrl(self, action: np.ndarray) -> np.ndarray:
-        return np.clip(action, -1.0, 1.0) * self._scale
+        return action.clip(-1.0, 1.0) * self._scale
 
 
 class PositionControl(ControlMode):
@@ -88,7 +88,7 @@ class PositionControl(ControlMode):
         actuator.forcelimited = True
 
     def ctrl(self, action: np.ndarray) -> np.ndarray:
-        return self._low + (np.clip(action, -1.0, 1.0) + 1.0) * self._half_range
+        return self._low + (action.clip(-1.0, 1.0) + 1.0) * self._half_range
 
     def action_for_pose(self, joint_pos: np.ndarray) -> np.ndarray:
         """The action whose target is ``joint_pos`` (the inverse of ``ctrl``)."""

@@ -131,6 +131,9 @@ class LocoWorlds:
         self._ctrl = np.zeros((n, self.model.nu))
         self._action_shape = (n_act,)
         self._base_vel_xy = as_index(self.layout.base_lin_vel[:2])
+        self._z = int(self.layout.base_pos[2])
+        self._all_ids = np.arange(n)
+        self._all_active = np.ones(n, dtype=bool)
         self._interval_steps = [self._steps_of(hook.interval) for hook in self.hooks]
         self._view: StateView | None = None
 
@@ -181,21 +184,28 @@ class LocoWorlds:
             raise ActionError(
                 f"expected actions of shape ({self.n_worlds}, {actions.shape[-1]}), got {actions.shape}"
             )
-        active = np.ones(self.n_worlds, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
-        ids = np.flatnonzero(active)
-        self.previous_action[ids] = self.action[ids]
-        self.action[ids] = actions[ids]
+        return self.step_checked(actions, mask)
+
+    def step_checked(self, actions: np.ndarray, mask: np.ndarray | None = None) -> tuple:
+        """``step_all`` for actions already validated by ``check_action`` (the single env's path)."""
+        if mask is None:  # all worlds: slices and cached index arrays, no fancy indexing
+            active, ids, sel = self._all_active, self._all_ids, slice(None)
+        else:
+            active = np.asarray(mask, dtype=bool)
+            ids = sel = np.flatnonzero(active)
+        self.previous_action[sel] = self.action[sel]
+        self.action[sel] = actions[sel]
         if self.control.per_substep:
-            self.control.begin_step(actions[ids], ids)
+            self.control.begin_step(actions[sel], sel)
         else:
             self._ctrl[:] = self.control.ctrl(actions)
-        self._run_physics(active)
-        self.episode_step[ids] += 1
+        self._run_physics(active if mask is not None else None)
+        self.episode_step[sel] += 1
         for hook in self.hooks:
             hook.after_step(self, ids)
 
         view = self.view()
-        absorbing = self.fall_check(self.qpos) & active
+        absorbing = self.fall_check.check(self.qpos[:, self._z], view.rpy) & active
         base_velocity = self.qvel[:, self._base_vel_xy]
         info = {"tracking_reward": velocity_tracking_metric(self.target_velocity, base_velocity)}
         reward = np.zeros(self.n_worlds)
@@ -207,7 +217,7 @@ class LocoWorlds:
             info.update({f"reward_{name}": value for name, value in terms.items()})
             info.update({f"reward_group_{name}": value for name, value in groups.items()})
             for name, value in terms.items():
-                self.episode_sums[name][ids] += self.reward.weights[name] * value[ids]
+                self.episode_sums[name][sel] += self.reward.weights[name] * value[sel]
         info["timeout"] = (self.episode_step >= self.horizon) & active
 
         for hook, every in zip(self.hooks, self._interval_steps):
@@ -301,8 +311,8 @@ class LocoWorlds:
     def _torques(self) -> np.ndarray:
         return np.array([data.actuator_force for data in self.datas])
 
-    def _run_physics(self, active: np.ndarray) -> None:
-        chunks = [chunk[active[chunk]] for chunk in self._chunks]
+    def _run_physics(self, active: np.ndarray | None) -> None:
+        chunks = self._chunks if active is None else [chunk[active[chunk]] for chunk in self._chunks]
         step = self._step_substep_law if self.control.per_substep else self._step_actuators
         others = [] if self._pool is None else [self._pool.submit(step, c) for c in chunks[1:] if len(c)]
         step(chunks[0])

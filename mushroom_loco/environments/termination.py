@@ -47,10 +47,26 @@ class FallCheck:
                 and qpos[self._z] >= limits.min_base_height
             )
             return not upright  # written as "not upright" so that NaN anywhere falls
-        rpy = quat_to_rpy(qpos[:, self._quat])
+        return self.check(qpos[:, self._z], quat_to_rpy(qpos[:, self._quat]))
+
+    def check(self, base_height: np.ndarray, rpy: np.ndarray) -> np.ndarray:
+        """Fallen? From (N,) base heights and (N, 3) roll, pitch, yaw (e.g. a ``StateView``'s)."""
+        limits = self.limits
+        if len(base_height) == 1:  # one world: scalar maths is several times cheaper
+            roll, pitch, _ = rpy[0].tolist()
+            z = float(base_height[0])
+            return np.array(
+                [
+                    not (
+                        abs(roll) <= limits.max_roll
+                        and abs(pitch) <= limits.max_pitch
+                        and z >= limits.min_base_height
+                    )
+                ]
+            )
         upright = (
             (np.abs(rpy[:, 0]) <= limits.max_roll)
             & (np.abs(rpy[:, 1]) <= limits.max_pitch)
-            & (qpos[:, self._z] >= limits.min_base_height)
+            & (base_height >= limits.min_base_height)
         )
         return ~upright

@@ -119,7 +119,12 @@ class StateView:
     @property
     def rpy(self) -> np.ndarray:
         """Roll, pitch, yaw (N, 3), intrinsic z-y-x."""
-        return self.cached("rpy", lambda: quat_to_rpy(self.qpos[:, self.idx.quat]))
+
+        def compute() -> np.ndarray:
+            quats = self.qpos[:, self.idx.quat]
+            return quat_to_rpy(quats[0])[None] if len(quats) == 1 else quat_to_rpy(quats)
+
+        return self.cached("rpy", compute)
 
     @property
     def base_rotation(self) -> np.ndarray:
@@ -167,14 +172,20 @@ class StateView:
         return self.cached(f"bodies:{','.join(names)}", lambda: self._kinematics()[1][:, ids])
 
     def _kinematics(self) -> tuple[np.ndarray, np.ndarray]:
+        """Sites and bodies of the view's qpos. Live worlds run ``mj_kinematics`` on their own data
+        (after ``mj_step`` its positions are a substep old; the next step recomputes them anyway);
+        dataset rows go through one scratch ``MjData``."""
+
         def compute() -> tuple[np.ndarray, np.ndarray]:
-            scratch = mujoco.MjData(self.model)
             sites = np.empty((self.n, self.model.nsite, 3))
             bodies = np.empty((self.n, self.model.nbody, 3))
+            scratch = None if self.datas is not None else mujoco.MjData(self.model)
             for i, qpos in enumerate(self.qpos):
-                scratch.qpos[:] = qpos
-                mujoco.mj_kinematics(self.model, scratch)
-                sites[i], bodies[i] = scratch.site_xpos, scratch.xpos
+                data = scratch if scratch is not None else self.datas[i]
+                if scratch is not None:
+                    data.qpos[:] = qpos
+                mujoco.mj_kinematics(self.model, data)
+                sites[i], bodies[i] = data.site_xpos, data.xpos
             return sites, bodies
 
         if "kinematics" not in self._cache:

@@ -12,15 +12,26 @@ and ``done``.
 """
 
 import csv
+import dataclasses
+import inspect
 import json
 import time
+import typing
 from pathlib import Path
 
 import numpy as np
 import torch
 from mushroom_rl.core import Core
 
-from mushroom_loco.algorithms import GAIL, VAIL, Demonstrations, DiscriminatorConfig, GAILfO, VAILfO
+from mushroom_loco.algorithms import (
+    GAIL,
+    VAIL,
+    AdversarialImitation,
+    Demonstrations,
+    DiscriminatorConfig,
+    GAILfO,
+    VAILfO,
+)
 from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig
 from mushroom_loco.algorithms.vector_core import VectorCore
 from mushroom_loco.datasets import load_dataset, save_dataset
@@ -29,16 +40,27 @@ from mushroom_loco.environments.goals import EIGHT_DIRECTIONS
 from mushroom_loco.environments.vector import BatchedLocoEnv
 from mushroom_loco.evaluation.metrics import episode_metrics
 from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate
+from mushroom_loco.registry import Registry
 from mushroom_loco.utils.files import atomic_path
 
-ALGORITHMS = {"GAIL": GAIL, "GAILfO": GAILfO, "VAIL": VAIL, "VAILfO": VAILfO}
+ALGORITHMS: Registry[type[AdversarialImitation]] = Registry("algorithm")
+for _algo in (GAIL, GAILfO, VAIL, VAILfO):
+    ALGORITHMS.register(_algo.__name__, _algo)
 BEST_METRICS = ("R_stochastic", "R_deterministic")
+
+# The experiment's hyper-parameters are the fields of these configs, as keyword arguments
+# ``<prefix><field>`` (tuples as comma-separated strings, e.g. policy_actor_hidden="512,256");
+# their defaults are these instances' values: the configs' own defaults, except the thesis's
+# initial policy standard deviation of 0.5.
+HYPER_PARAMETERS = {
+    "policy_": PolicyOptimizerConfig(std_0=0.5),
+    "disc_": DiscriminatorConfig(),
+}
 
 
 def experiment(
     env_name: str = "UnitreeA1.straight.torque",
     algorithm: str = "GAILfO",
-    policy_optimizer: str = "trpo",
     dataset_path: str = "",
     expert_backend: str = "mujoco",
     expert_samples: int = 10_000,
@@ -48,38 +70,34 @@ def experiment(
     n_steps_per_fit: int = 1000,
     n_eval_episodes: int = 25,
     n_envs: int = 1,
-    actor_hidden: str = "512,256",
-    policy_std: float = 0.5,
-    critic_lr: float = 1e-4,
-    max_kl: float = 5e-3,
-    ppo_lr: float = 3e-4,
-    disc_hidden: str = "512,256",
-    disc_lr: float = 5e-5,
-    disc_batch_size: int = 2048,
-    disc_fit_every: int = 3,
-    disc_entropy: float = 1e-3,
-    info_constraint: float = 1.0,
-    env_reward_fraction: float = 0.0,
     checkpoint_every: int = 10,
     best_metric: str = "R_stochastic",
     torch_threads: int = 1,
     seed: int = 0,
     results_dir: str = "./logs",
-    **labels,
+    **options,
 ) -> dict:
     """One training run; returns the last epoch's metrics. Already ``done`` runs return at once.
 
-    env_name: registered env; algorithm: GAIL | GAILfO | VAIL | VAILfO; policy_optimizer: trpo | ppo;
+    env_name: registered env; algorithm: GAIL | GAILfO | VAIL | VAILfO;
     dataset_path: demonstrations (.npz); empty: generate them with the MPC expert (expert_backend,
     expert_samples per trajectory at 500 Hz, expert_noise_seeds) for the task's directions;
-    n_envs > 1 runs the vector core on a batched env; actor_hidden / disc_hidden: comma-separated
-    layer sizes; best_metric: the metrics.csv column that picks ``agent_best.msh`` (R_stochastic:
-    the thesis's choice, seed 002 5.1 "we only evaluate the stochastic policies"; R_deterministic is
-    the alternative); the rest are the thesis's hyper-parameters (reference/algorithms.md). ``labels``
-    (e.g. grid=..., task=... from a launcher's ``key__`` folders) are only recorded in config.json.
+    n_envs > 1 runs the vector core on a batched env; best_metric: the metrics.csv column that
+    picks ``agent_best.msh`` (R_stochastic: the thesis's choice, seed 002 5.1 "we only evaluate
+    the stochastic policies"; R_deterministic is the alternative). ``options``: the
+    hyper-parameters ``policy_<field>`` of ``PolicyOptimizerConfig`` (policy_kind trpo | ppo,
+    policy_actor_hidden, policy_critic_hidden, policy_std_0, ...) and ``disc_<field>`` of
+    ``DiscriminatorConfig`` (disc_hidden, disc_lr, disc_info_constraint, ...), the thesis's values
+    by default (``HYPER_PARAMETERS``; layer sizes as comma-separated strings); any other keyword
+    (e.g. grid=..., task=... from a launcher's ``key__`` folders) is a label, only recorded in
+    config.json.
     """
-    if algorithm not in ALGORITHMS:
-        raise ValueError(f"unknown algorithm {algorithm!r}; expected one of {sorted(ALGORITHMS)}")
+    arguments = {k: v for k, v in locals().items() if k != "options"}
+    hyper, labels = _split_options(options)
+    policy_config, disc_config = (
+        _config_from_options(prefix, defaults, hyper) for prefix, defaults in HYPER_PARAMETERS.items()
+    )
+    algo = ALGORITHMS.get(algorithm)
     if best_metric not in BEST_METRICS:
         raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
     run_dir = Path(results_dir) / str(seed)
@@ -87,8 +105,7 @@ def experiment(
         print(f"{run_dir} is done; delete its 'done' file to run it again")
         return read_last_metrics(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
-    config = {k: v for k, v in locals().items() if k not in ("run_dir",)}
-    _write_json(run_dir / "config.json", config)
+    _write_json(run_dir / "config.json", {**arguments, **hyper, "labels": labels})
 
     torch.set_num_threads(torch_threads)
     torch.manual_seed(seed)
@@ -97,7 +114,6 @@ def experiment(
         env_name, dataset_path, expert_backend, expert_samples, expert_noise_seeds, seed, run_dir
     )
     env, core_env = _make_envs(env_name, dataset, n_envs, seed)
-    algo = ALGORITHMS[algorithm]
     if not algo.state_only and dataset.action_mode != env.control.name:
         raise ValueError(
             f"{algorithm} imitates actions, but the demonstrations hold {dataset.action_mode!r} actions and "
@@ -110,29 +126,7 @@ def experiment(
         agent = algo.load(run_dir / f"agent_epoch_{state['epoch']}.msh", demonstrations=demos)
         print(f"resuming {run_dir} after epoch {state['epoch']}")
     else:
-        agent = algo(
-            env.info,
-            demos,
-            PolicyOptimizerConfig(
-                kind=policy_optimizer,
-                actor_hidden=_sizes(actor_hidden),
-                critic_hidden=_sizes(actor_hidden),
-                critic_lr=critic_lr,
-                max_kl=max_kl,
-                actor_lr=ppo_lr,
-                std_0=policy_std,
-            ),
-            DiscriminatorConfig(
-                hidden=_sizes(disc_hidden),
-                lr=disc_lr,
-                batch_size=disc_batch_size,
-                fit_every=disc_fit_every,
-                entropy_coef=disc_entropy,
-                info_constraint=info_constraint,
-                env_reward_fraction=env_reward_fraction,
-            ),
-            seed=seed,
-        )
+        agent = algo(env.info, demos, policy_config, disc_config, seed=seed)
     rows = read_metrics(run_dir)[: state["epoch"]]
     core = VectorCore(agent, core_env) if n_envs > 1 else Core(agent, core_env)
     writer = _tensorboard(run_dir)
@@ -219,11 +213,60 @@ def _discriminator_stats(fit_logs: list[dict]) -> dict[str, float]:
     return stats
 
 
-def _sizes(text: str) -> tuple[int, ...]:
+def _hyper_parameters() -> list[inspect.Parameter]:
+    """``<prefix><field>`` keyword parameters with the defaults of ``HYPER_PARAMETERS``, typed
+    str/int/float/bool as experiment_launcher's argparse needs (tuples: comma-separated str)."""
+    params = []
+    for prefix, defaults in HYPER_PARAMETERS.items():
+        hints = typing.get_type_hints(type(defaults))
+        for field in dataclasses.fields(defaults):
+            kind, value = hints[field.name], getattr(defaults, field.name)
+            if typing.get_origin(kind) is tuple:
+                kind, value = str, ",".join(str(v) for v in value)
+            elif kind not in (str, int, float, bool):
+                raise TypeError(f"{type(defaults).__name__}.{field.name}: {kind} has no command-line form")
+            params.append(
+                inspect.Parameter(
+                    prefix + field.name, inspect.Parameter.KEYWORD_ONLY, default=value, annotation=kind
+                )
+            )
+    return params
+
+
+def _split_options(options: dict) -> tuple[dict, dict]:
+    """(every hyper-parameter, given or else its default; the labels) from ``experiment``'s options.
+
+    A keyword with a hyper-parameter prefix, or named like a config field without its prefix
+    (``actor_hidden`` for ``policy_actor_hidden``), is a typo, not a label.
+    """
+    defaults = {p.name: p.default for p in _HYPER_PARAMETERS}
+    fields = {f.name for config in HYPER_PARAMETERS.values() for f in dataclasses.fields(config)}
+    typos = [
+        k for k in options if k not in defaults and (k.startswith(tuple(HYPER_PARAMETERS)) or k in fields)
+    ]
+    if typos:
+        raise TypeError(f"unknown hyper-parameters {typos}; expected one of: {', '.join(defaults)}")
+    hyper = {name: options.get(name, default) for name, default in defaults.items()}
+    return hyper, {k: v for k, v in options.items() if k not in defaults}
+
+
+def _config_from_options(prefix: str, defaults, hyper: dict):
+    """The config ``type(defaults)`` from the ``prefix`` hyper-parameters (tuples parsed back)."""
+    hints = typing.get_type_hints(type(defaults))
+    values = {}
+    for field in dataclasses.fields(defaults):
+        value = hyper[prefix + field.name]
+        if typing.get_origin(hints[field.name]) is tuple and isinstance(value, str):
+            value = _parse_tuple(prefix + field.name, value, typing.get_args(hints[field.name])[0])
+        values[field.name] = value
+    return type(defaults)(**values)
+
+
+def _parse_tuple(name: str, text: str, item: type) -> tuple:
     try:
-        return tuple(int(part) for part in str(text).split(",") if part.strip())
+        return tuple(item(part) for part in text.split(",") if part.strip())
     except ValueError:
-        raise ValueError(f"layer sizes are comma-separated integers like '512,256', got {text!r}") from None
+        raise ValueError(f"{name} is comma-separated {item.__name__}s like '512,256', got {text!r}") from None
 
 
 def _tensorboard(run_dir: Path):
@@ -259,6 +302,23 @@ def _write_json(path: Path, data: dict) -> None:
 
 def _read_json(path: Path) -> dict | None:
     return json.loads(path.read_text()) if path.exists() else None
+
+
+_HYPER_PARAMETERS = _hyper_parameters()
+# experiment_launcher builds its argparse from the signature: show the hyper-parameters as
+# keyword parameters of their own (``experiment`` itself takes them through ``options``).
+_SIGNATURE = inspect.signature(experiment)
+experiment.__signature__ = _SIGNATURE.replace(
+    parameters=[
+        *list(_SIGNATURE.parameters.values())[:-1],
+        *_HYPER_PARAMETERS,
+        _SIGNATURE.parameters["options"],
+    ]
+)
+experiment.__annotations__ = {
+    **experiment.__annotations__,
+    **{p.name: p.annotation for p in _HYPER_PARAMETERS},
+}
 
 
 if __name__ == "__main__":

@@ -14,8 +14,13 @@ import numpy as np
 
 from mushroom_loco.datasets import load_dataset, save_dataset
 from mushroom_loco.environments.goals import EIGHT_DIRECTIONS
+from mushroom_loco.expert_generation.backends.registry import BACKENDS
+from mushroom_loco.expert_generation.gaits import GAITS
 from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate
+from mushroom_loco.expert_generation.speed_ellipse import THESIS_SPEED_FRACTION
+from mushroom_loco.expert_generation.stance_forces import STANCE_SOLVERS
 from mushroom_loco.registry import UnknownNameError
+from mushroom_loco.robots import ROBOTS
 
 
 def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, GenerationConfig]:
@@ -23,10 +28,14 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, GenerationCo
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--out", type=Path, required=True, help="dataset file (.npz) to write")
-    parser.add_argument("--robot", default="a1")
-    parser.add_argument("--backend", default="mujoco", help="mujoco or pybullet")
-    parser.add_argument("--gait", default="trot", help="trot, pace, pronk, bound or walk")
-    parser.add_argument("--stance-solver", default="mpc", help="mpc (horizon convex MPC) or qp (single step)")
+    parser.add_argument("--robot", default="a1", help=", ".join(ROBOTS.names()))
+    parser.add_argument("--backend", default="mujoco", help=", ".join(BACKENDS.names()))
+    parser.add_argument("--gait", default="trot", help=", ".join(GAITS.names()))
+    parser.add_argument(
+        "--stance-solver",
+        default="mpc",
+        help=f"{', '.join(STANCE_SOLVERS.names())} (mpc: horizon convex MPC, qp: single step)",
+    )
     parser.add_argument(
         "--directions",
         type=float,
@@ -37,7 +46,7 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, GenerationCo
     parser.add_argument(
         "--speed", type=float, default=None, help="m/s (default: --speed-fraction of the ellipse)"
     )
-    parser.add_argument("--speed-fraction", type=float, default=0.85)
+    parser.add_argument("--speed-fraction", type=float, default=THESIS_SPEED_FRACTION)
     parser.add_argument(
         "--noise-seeds", type=int, default=3, help="trajectories per direction; seed 0 noise-free"
     )

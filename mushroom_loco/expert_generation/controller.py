@@ -11,16 +11,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mushroom_loco.environments.state import quat_to_matrix, quat_to_rpy
 from mushroom_loco.expert_generation.body_model import rigid_body_model
 from mushroom_loco.expert_generation.gaits import Gait, GaitScheduler
 from mushroom_loco.expert_generation.leg_kinematics import inverse_kinematics
-from mushroom_loco.expert_generation.stance_forces import make_stance_solver
+from mushroom_loco.expert_generation.stance_forces import STANCE_SOLVERS, make_stance_solver
 from mushroom_loco.expert_generation.state import RobotState
 from mushroom_loco.expert_generation.swing import SwingConfig, raibert_foothold, swing_point
 from mushroom_loco.robots import RobotSpec
-
-STANCE_SOLVERS = ("mpc", "qp")
+from mushroom_loco.rotations import quat_to_matrix, quat_to_rpy, rotation_matrix_z
 
 
 @dataclass(frozen=True)
@@ -40,10 +38,7 @@ class ControllerConfig:
     swing: SwingConfig = field(default_factory=SwingConfig)
 
     def __post_init__(self) -> None:
-        if self.stance_solver not in STANCE_SOLVERS:
-            raise ValueError(
-                f"unknown stance solver {self.stance_solver!r}; expected one of {STANCE_SOLVERS}"
-            )
+        STANCE_SOLVERS.get(self.stance_solver)  # an unknown name fails here, listing the valid ones
 
 
 class LocomotionController:
@@ -79,8 +74,7 @@ class LocomotionController:
         """Joint torques (spec order) for the body-frame command (vx, vy, ω_z)."""
         rpy = quat_to_rpy(state.base_quat)
         yaw = rpy[2]
-        c, s = np.cos(yaw), np.sin(yaw)
-        rot_yaw = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        rot_yaw = rotation_matrix_z(yaw)
         v_cmd_world = rot_yaw[:2, :2] @ command[:2]
         in_stance = self.scheduler.update(dt, state.contacts)
         lifted = self._was_stance & ~in_stance
@@ -90,7 +84,7 @@ class LocomotionController:
         rot = quat_to_matrix(state.base_quat)
         com = state.base_position + rot @ self._com_offset
         feet_rel = state.foot_positions - com
-        if state.time + 1e-9 >= self._next_solve or self.config.stance_solver == "qp":
+        if state.time + 1e-9 >= self._next_solve or self.stance.solves_every_step:
             reference = self._reference(com, rpy, v_cmd_world, command[2])
             schedule = self.scheduler.contact_schedule(self.config.horizon, self.config.mpc_dt)
             self._forces = self.stance.forces(rpy, com, state, feet_rel, reference, schedule, in_stance)

@@ -26,9 +26,9 @@ from mushroom_loco.expert_generation.stance_qp import (
     _finish,
     _FixedPatternQP,
     _friction_block,
-    rot_z,
     skew,
 )
+from mushroom_loco.rotations import rotation_matrix_z
 
 
 def _default_mpc_weights() -> np.ndarray:
@@ -80,7 +80,7 @@ def continuous_dynamics(
     rpy_dot ~ R_z(yaw)^T omega; p_dot = v; omega_dot = I_w^-1 sum r_i x f_i with
     I_w = R_z I_body R_z^T; v_dot = sum f_i / m - g z (g is state 12, held constant).
     """
-    rz = rot_z(yaw)
+    rz = rotation_matrix_z(yaw)
     inertia_world_inv = np.linalg.inv(rz @ body_inertia @ rz.T)
     a = np.zeros((N_STATE, N_STATE))
     a[0:3, 6:9] = rz.T

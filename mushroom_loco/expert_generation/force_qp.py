@@ -25,9 +25,9 @@ from mushroom_loco.expert_generation.stance_qp import (
     _finish,
     _FixedPatternQP,
     _friction_block,
-    rpy_to_matrix,
     skew,
 )
+from mushroom_loco.rotations import rpy_to_matrix
 
 
 @dataclass

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from mushroom_loco.environments.state import StateLayout, as_index
+from mushroom_loco.robots.spec import FREE_NQ
+
 
 def tracking_metrics(
     qpos: np.ndarray, qvel: np.ndarray, direction: float, speed: float, rate: float, skip_seconds: float = 1.0
@@ -13,9 +16,11 @@ def tracking_metrics(
     start = int(round(skip_seconds * rate))
     if start >= len(qpos) - 1:
         raise ValueError(f"trajectory of {len(qpos)} samples at {rate} Hz is shorter than {skip_seconds} s")
+    layout = StateLayout.floating_base(qpos.shape[1] - FREE_NQ)
+    xy, v_xy = as_index(layout.base_pos[:2]), as_index(layout.base_lin_vel[:2])
     unit = np.array([np.cos(direction), np.sin(direction)])
-    err = qvel[start:, :2] - speed * unit
-    offset = qpos[:, :2] - qpos[0, :2]
+    err = qvel[start:, v_xy] - speed * unit
+    offset = qpos[:, xy] - qpos[0, xy]
     lateral = offset[:, 0] * unit[1] - offset[:, 1] * unit[0]
     return {
         "velocity_rms": float(np.sqrt(np.mean(np.sum(err**2, axis=1)))),

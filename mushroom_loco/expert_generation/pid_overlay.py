@@ -11,11 +11,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mushroom_loco.expert_generation.speed_ellipse import THESIS_SPEED_ELLIPSE
+
 
 @dataclass(frozen=True)
 class PIDGains:
-    """PID gains on (x, y, yaw) and the command limits (ellipse 0.6 m/s forward, 0.4 m/s sideways,
-    yaw rate 0.8 rad/s, as in the thesis).
+    """PID gains on (x, y, yaw) and the command limits (by default the thesis's speed ellipse,
+    ``THESIS_SPEED_ELLIPSE``).
 
     feedforward: add the commanded world velocity to the PID output. The thesis's code had no
     feed-forward and gains kp 200/100/100, kd 10/20/10, ki 20/30/1 (``PIDGains.thesis()``); run
@@ -27,9 +29,9 @@ class PIDGains:
     kd: tuple[float, float, float] = (0.0, 0.0, 0.0)
     ki: tuple[float, float, float] = (0.5, 0.5, 0.2)
     feedforward: bool = True
-    max_forward: float = 0.6
-    max_sideways: float = 0.4
-    max_yaw_rate: float = 0.8
+    max_forward: float = THESIS_SPEED_ELLIPSE.forward
+    max_sideways: float = THESIS_SPEED_ELLIPSE.sideways
+    max_yaw_rate: float = THESIS_SPEED_ELLIPSE.yaw_rate
 
     @classmethod
     def thesis(cls) -> PIDGains:

@@ -17,12 +17,13 @@ from tqdm import tqdm
 
 from mushroom_loco.datasets import TrajectoryDataset, augment_yaw, concatenate, resample, validate
 from mushroom_loco.environments.goals import EIGHT_DIRECTIONS, DirectionSpeedGoal
-from mushroom_loco.environments.state import quat_to_rpy
 from mushroom_loco.expert_generation.backends.registry import make_backend
 from mushroom_loco.expert_generation.controller import ControllerConfig, LocomotionController
 from mushroom_loco.expert_generation.gaits import get_gait
 from mushroom_loco.expert_generation.pid_overlay import PIDGains, PIDVelocityOverlay, ellipse_limit
+from mushroom_loco.expert_generation.speed_ellipse import THESIS_SPEED_FRACTION
 from mushroom_loco.robots import get_robot
+from mushroom_loco.rotations import quat_to_rpy
 
 
 class ExpertFellError(RuntimeError):
@@ -48,7 +49,7 @@ class GenerationConfig:
     gait: str = "trot"
     stance_solver: str = "mpc"
     directions: tuple[float, ...] = EIGHT_DIRECTIONS
-    speed_fraction: float = 0.85
+    speed_fraction: float = THESIS_SPEED_FRACTION
     speed: float | None = None
     n_noise_seeds: int = 3
     noise_std: float = 0.02

@@ -3,18 +3,22 @@ QPs of ``stance_qp``: the horizon convex MPC or the single-step force QP."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from mushroom_loco.expert_generation.convex_mpc import ConvexMPC, ConvexMPCConfig
 from mushroom_loco.expert_generation.force_qp import SingleStepForceQP, SingleStepQPConfig
 from mushroom_loco.expert_generation.stance_qp import BodyState, RobotParams
 from mushroom_loco.expert_generation.state import RobotState
+from mushroom_loco.registry import Registry
 
 
 class StanceForces:
     """Common part: the solver, its timing, and the body state the QPs take."""
 
     solver: ConvexMPC | SingleStepForceQP
+    solves_every_step: bool  # False: re-plan only every MPC step (the plan's first forces are held)
 
     @property
     def last_solve_time(self) -> float:
@@ -28,6 +32,8 @@ class StanceForces:
 class MPCStance(StanceForces):
     """Ground forces from the convex MPC over the gait's contact schedule (fallback to the last
     plan if OSQP fails once, so a single bad solve does not drop the robot)."""
+
+    solves_every_step = False
 
     def __init__(self, params: RobotParams, horizon: int, dt: float) -> None:
         self.solver = ConvexMPC(params, ConvexMPCConfig(horizon=horizon, dt=dt, on_failure="fallback"))
@@ -50,6 +56,8 @@ class MPCStance(StanceForces):
 class SingleStepStance(StanceForces):
     """The thesis expert's stance controller: PD on the body pose to a desired wrench, one QP."""
 
+    solves_every_step = True
+
     def __init__(self, params: RobotParams) -> None:
         config = SingleStepQPConfig(on_failure="fallback")
         config.kp_linear = np.array([0.0, 0.0, 100.0])
@@ -70,7 +78,13 @@ class SingleStepStance(StanceForces):
 
 
 def make_stance_solver(kind: str, mass: float, inertia: np.ndarray, config) -> MPCStance | SingleStepStance:
+    """The stance solver ``kind`` (``STANCE_SOLVERS``) for a body of ``mass`` and ``inertia``;
+    ``config`` is the controller's (friction, MPC horizon and step)."""
     params = RobotParams(mass=mass, body_inertia=inertia, friction=config.friction)
-    if kind == "mpc":
-        return MPCStance(params, config.horizon, config.mpc_dt)
-    return SingleStepStance(params)
+    return STANCE_SOLVERS.get(kind)(params, config)
+
+
+# name -> builder(params, controller config)
+STANCE_SOLVERS: Registry[Callable[..., StanceForces]] = Registry("stance solver")
+STANCE_SOLVERS.register("mpc", lambda params, config: MPCStance(params, config.horizon, config.mpc_dt))
+STANCE_SOLVERS.register("qp", lambda params, config: SingleStepStance(params))

@@ -45,7 +45,6 @@ from dataclasses import dataclass
 import numpy as np
 import osqp
 import scipy.sparse as sp
-from scipy.spatial.transform import Rotation
 
 N_LEGS = 4
 N_STATE = 13  # [rpy, p, omega, v, g]
@@ -172,17 +171,6 @@ def skew(v: np.ndarray) -> np.ndarray:
     out[..., 1, 0], out[..., 1, 2] = v[..., 2], -v[..., 0]
     out[..., 2, 0], out[..., 2, 1] = -v[..., 1], v[..., 0]
     return out
-
-
-def rot_z(yaw: float) -> np.ndarray:
-    """Rotation about world z by ``yaw``."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def rpy_to_matrix(rpy: np.ndarray) -> np.ndarray:
-    """R = R_z(yaw) R_y(pitch) R_x(roll) (extrinsic x-y-z)."""
-    return Rotation.from_euler("xyz", np.asarray(rpy, dtype=float)).as_matrix()
 
 
 def _friction_block(mu: float) -> np.ndarray:

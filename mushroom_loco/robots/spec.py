@@ -13,6 +13,10 @@ import numpy as np
 
 from mushroom_loco.registry import UnknownNameError
 
+# Size of the base's MuJoCo free joint in qpos (x y z qw qx qy qz) and qvel (v_world, w_body).
+FREE_NQ = 7
+FREE_NV = 6
+
 
 class UnknownRobotError(UnknownNameError):
     """Raised for a robot name that has no spec; the message lists the valid names."""
@@ -111,12 +115,12 @@ class RobotSpec:
     @property
     def nq(self) -> int:
         """Generalized positions: free joint (x y z qw qx qy qz) plus one per hinge."""
-        return 7 + self.n_joints
+        return FREE_NQ + self.n_joints
 
     @property
     def nv(self) -> int:
         """Generalized velocities: free joint (3 linear world, 3 angular body) plus hinges."""
-        return 6 + self.n_joints
+        return FREE_NV + self.n_joints
 
     @property
     def default_qpos(self) -> np.ndarray:

@@ -25,9 +25,9 @@ from types import ModuleType
 
 import numpy as np
 
-from mushroom_loco.datasets.quaternion import quat_conjugate, quat_multiply, wxyz_to_xyzw, xyzw_to_wxyz
-from mushroom_loco.environments.state import quat_to_matrix
+from mushroom_loco.environments.state import StateLayout, as_index
 from mushroom_loco.robots import RobotSpec
+from mushroom_loco.rotations import quat_conjugate, quat_multiply, quat_to_matrix, wxyz_to_xyzw, xyzw_to_wxyz
 
 # Our spec's joint kind -> the A1 URDF's (pybullet_data / Unitree a1_description).
 A1_URDF_JOINT_KINDS = {"hip": "hip", "thigh": "upper", "calf": "lower"}
@@ -42,12 +42,6 @@ def a1_urdf_joint_name(spec_joint: str) -> str:
 def a1_urdf_foot_link(spec_foot: str) -> str:
     """URDF link of a spec foot site: "FR_foot_site" -> "FR_toe" (its frame is the sphere centre)."""
     return f"{spec_foot.split('_')[0]}_toe"
-
-
-def quat_wxyz_to_matrix(q: np.ndarray) -> np.ndarray:
-    """Rotation matrix of a quaternion (w, x, y, z), normalized first."""
-    q = np.asarray(q, dtype=float)
-    return quat_to_matrix(q / np.linalg.norm(q))
 
 
 @dataclass(frozen=True)
@@ -116,11 +110,16 @@ class PyBulletMapping:
         )
 
     @property
+    def layout(self) -> StateLayout:
+        """Our (qpos, qvel) layout: the free joint first, then the spec's joints."""
+        return StateLayout.floating_base(len(self.joint_names))
+
+    @property
     def foot_local_positions(self) -> np.ndarray:
         """(n_feet, 3): each foot link's frame origin in its inertial frame (zeros for the A1 toes)."""
         return np.array(
             [
-                -quat_wxyz_to_matrix(xyzw_to_wxyz(np.asarray(q))).T @ np.asarray(c)
+                -quat_to_matrix(xyzw_to_wxyz(np.asarray(q)), normalize=True).T @ np.asarray(c)
                 for c, q in zip(self.foot_inertial_pos, self.foot_inertial_quat_xyzw)
             ]
         ).reshape(len(self.foot_links), 3)
@@ -162,7 +161,7 @@ class PyBulletMapping:
 
     def base_rotation_inertial(self) -> np.ndarray:
         """Rotation of PyBullet's base (inertial) frame relative to the trunk frame."""
-        return quat_wxyz_to_matrix(xyzw_to_wxyz(np.asarray(self.base_inertial_quat_xyzw)))
+        return quat_to_matrix(xyzw_to_wxyz(np.asarray(self.base_inertial_quat_xyzw)), normalize=True)
 
 
 @dataclass(frozen=True)
@@ -195,13 +194,19 @@ def pybullet_to_mujoco(
     quat_in = xyzw_to_wxyz(np.asarray(mapping.base_inertial_quat_xyzw))
     quat = quat_multiply(quat_com, quat_conjugate(quat_in))
     quat = quat / np.linalg.norm(quat)
-    rot = quat_wxyz_to_matrix(quat)
+    rot = quat_to_matrix(quat, normalize=True)
     omega = np.asarray(base_ang_vel_world, dtype=float)
     lever = -rot @ np.asarray(mapping.base_inertial_pos)  # centre of mass -> trunk origin (world)
     pos = np.asarray(base_pos, dtype=float) + lever
     lin_vel = np.asarray(base_lin_vel_world, dtype=float) + np.cross(omega, lever)
-    qpos = np.concatenate([pos, quat, mapping.joint_positions_to_spec(joint_pos_urdf)])
-    qvel = np.concatenate([lin_vel, rot.T @ omega, mapping.joint_velocities_to_spec(joint_vel_urdf)])
+    layout = mapping.layout
+    qpos, qvel = np.empty(layout.nq), np.empty(layout.nv)
+    qpos[as_index(layout.base_pos)] = pos
+    qpos[as_index(layout.base_quat)] = quat
+    qpos[as_index(layout.joint_pos)] = mapping.joint_positions_to_spec(joint_pos_urdf)
+    qvel[as_index(layout.base_lin_vel)] = lin_vel
+    qvel[as_index(layout.base_ang_vel)] = rot.T @ omega
+    qvel[as_index(layout.joint_vel)] = mapping.joint_velocities_to_spec(joint_vel_urdf)
     return qpos, qvel
 
 
@@ -209,16 +214,17 @@ def mujoco_to_pybullet(qpos: np.ndarray, qvel: np.ndarray, mapping: PyBulletMapp
     """Inverse of :func:`pybullet_to_mujoco`: our (qpos, qvel) -> what PyBullet's reset calls take."""
     qpos = np.asarray(qpos, dtype=float)
     qvel = np.asarray(qvel, dtype=float)
-    quat = qpos[3:7] / np.linalg.norm(qpos[3:7])
-    rot = quat_wxyz_to_matrix(quat)
+    layout = mapping.layout
+    quat = qpos[as_index(layout.base_quat)] / np.linalg.norm(qpos[as_index(layout.base_quat)])
+    rot = quat_to_matrix(quat, normalize=True)
     quat_com = quat_multiply(quat, xyzw_to_wxyz(np.asarray(mapping.base_inertial_quat_xyzw)))
-    omega = rot @ qvel[3:6]
+    omega = rot @ qvel[as_index(layout.base_ang_vel)]
     lever = rot @ np.asarray(mapping.base_inertial_pos)  # trunk origin -> centre of mass (world)
     return PyBulletState(
-        base_pos=qpos[0:3] + lever,
+        base_pos=qpos[as_index(layout.base_pos)] + lever,
         base_quat_xyzw=wxyz_to_xyzw(quat_com / np.linalg.norm(quat_com)),
-        base_lin_vel_world=qvel[0:3] + np.cross(omega, lever),
+        base_lin_vel_world=qvel[as_index(layout.base_lin_vel)] + np.cross(omega, lever),
         base_ang_vel_world=omega,
-        joint_pos_urdf=mapping.joint_positions_to_urdf(qpos[7:]),
-        joint_vel_urdf=mapping.joint_velocities_to_urdf(qvel[6:]),
+        joint_pos_urdf=mapping.joint_positions_to_urdf(qpos[as_index(layout.joint_pos)]),
+        joint_vel_urdf=mapping.joint_velocities_to_urdf(qvel[as_index(layout.joint_vel)]),
     )

@@ -19,14 +19,15 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
+from mushroom_loco.environments.state import as_index
 from mushroom_loco.expert_generation.backends.conventions import (
     PyBulletMapping,
     mujoco_to_pybullet,
     pybullet_to_mujoco,
-    quat_wxyz_to_matrix,
 )
 from mushroom_loco.expert_generation.state import RobotState, SimulatorBackend
 from mushroom_loco.robots import RobotSpec, get_robot
+from mushroom_loco.rotations import quat_to_matrix, xyzw_to_wxyz, yaw_quaternion
 
 A1_URDF = "a1/a1.urdf"
 PLANE_URDF = "plane.urdf"
@@ -93,6 +94,13 @@ class PyBulletA1Backend(SimulatorBackend):
         # is applied as a torque −d q̇ so both simulators model the same motors
         self._damping = np.tile(np.asarray(joint_damping, dtype=float), 4)
         self._steps = 0
+        layout = self.mapping.layout  # (qpos, qvel) as ``conventions`` builds them
+        self._pos, self._quat, self._joint_pos = (
+            as_index(i) for i in (layout.base_pos, layout.base_quat, layout.joint_pos)
+        )
+        self._lin_vel, self._ang_vel, self._joint_vel = (
+            as_index(i) for i in (layout.base_lin_vel, layout.base_ang_vel, layout.joint_vel)
+        )
         self._quat_ref = np.array([1.0, 0.0, 0.0, 0.0])
         self.reset()
 
@@ -102,7 +110,7 @@ class PyBulletA1Backend(SimulatorBackend):
         """Put the simulator in our (qpos, qvel), converted through ``conventions``."""
         cid, body = self.client_id, self.robot_id
         state = mujoco_to_pybullet(qpos, qvel, self.mapping)
-        self._quat_ref = np.asarray(qpos[3:7], dtype=float).copy()
+        self._quat_ref = np.asarray(qpos[self._quat], dtype=float).copy()
         p.resetBasePositionAndOrientation(body, state.base_pos, state.base_quat_xyzw, physicsClientId=cid)
         p.resetBaseVelocity(body, state.base_lin_vel_world, state.base_ang_vel_world, physicsClientId=cid)
         for j in self.mapping.movable_indices:
@@ -131,9 +139,9 @@ class PyBulletA1Backend(SimulatorBackend):
         """
         (pos, quat), (lin, ang), q, dq = self._raw()
         qpos, qvel = pybullet_to_mujoco(pos, quat, lin, ang, q, dq, self.mapping)
-        if qpos[3:7] @ self._quat_ref < 0.0:
-            qpos[3:7] *= -1.0
-        self._quat_ref = qpos[3:7].copy()
+        if qpos[self._quat] @ self._quat_ref < 0.0:
+            qpos[self._quat] *= -1.0
+        self._quat_ref = qpos[self._quat].copy()
         return qpos, qvel, quat, q
 
     def mujoco_state(self) -> tuple[np.ndarray, np.ndarray]:
@@ -146,7 +154,7 @@ class PyBulletA1Backend(SimulatorBackend):
 
     def reset(self, yaw: float = 0.0) -> RobotState:
         qpos = self.robot.default_qpos.copy()
-        qpos[3:7] = [np.cos(yaw / 2.0), 0.0, 0.0, np.sin(yaw / 2.0)]
+        qpos[self._quat] = yaw_quaternion(yaw)
         self._set_state(qpos, np.zeros(self.robot.nv))
         self._torques = np.zeros(self.robot.n_joints)
         for _ in range(self.settle_steps):
@@ -162,9 +170,9 @@ class PyBulletA1Backend(SimulatorBackend):
     def read(self) -> RobotState:
         cid, body, mapping = self.client_id, self.robot_id, self.mapping
         qpos, qvel, quat, q = self._converted()
-        rot = quat_wxyz_to_matrix(qpos[3:7])
+        rot = quat_to_matrix(qpos[self._quat], normalize=True)
         # calculateJacobian's floating-base joint columns are in PyBullet's base (inertial) frame.
-        rot_base = quat_wxyz_to_matrix(np.roll(np.asarray(quat), 1))
+        rot_base = quat_to_matrix(xyzw_to_wxyz(quat), normalize=True)
         links = p.getLinkStates(
             body, list(mapping.foot_links), computeForwardKinematics=1, physicsClientId=cid
         )
@@ -176,7 +184,7 @@ class PyBulletA1Backend(SimulatorBackend):
         contacts = np.zeros(n_feet, dtype=bool)
         for k, link in enumerate(mapping.foot_links):
             # Index 0/1 (inertial frame, double precision); index 4 (link frame) is float32.
-            com_rot = quat_wxyz_to_matrix(np.roll(np.asarray(links[k][1]), 1))
+            com_rot = quat_to_matrix(xyzw_to_wxyz(links[k][1]), normalize=True)
             feet[k] = np.asarray(links[k][0]) + com_rot @ np.asarray(self._foot_local[k])
             lin_jac, _ = p.calculateJacobian(
                 body, link, self._foot_local[k], dof_q, zeros, zeros, physicsClientId=cid
@@ -186,12 +194,12 @@ class PyBulletA1Backend(SimulatorBackend):
             points = p.getContactPoints(body, self.plane_id, link, -1, physicsClientId=cid)
             contacts[k] = any(pt[8] < self.contact_tolerance for pt in points)
         return RobotState(
-            base_position=qpos[0:3].copy(),
-            base_quat=qpos[3:7].copy(),
-            base_lin_vel=qvel[0:3].copy(),
-            base_ang_vel=rot @ qvel[3:6],
-            joint_pos=qpos[7:].copy(),
-            joint_vel=qvel[6:].copy(),
+            base_position=qpos[self._pos].copy(),
+            base_quat=qpos[self._quat].copy(),
+            base_lin_vel=qvel[self._lin_vel].copy(),
+            base_ang_vel=rot @ qvel[self._ang_vel],
+            joint_pos=qpos[self._joint_pos].copy(),
+            joint_vel=qvel[self._joint_vel].copy(),
             foot_positions=feet,
             foot_jacobians=jacobians,
             contacts=contacts,
@@ -205,7 +213,7 @@ class PyBulletA1Backend(SimulatorBackend):
         self._torques = np.clip(np.asarray(torques, dtype=float), -self._limits, self._limits)
 
     def step(self) -> None:
-        joint_vel = self._converted()[1][6:] if self._damping.any() else 0.0
+        joint_vel = self._converted()[1][self._joint_vel] if self._damping.any() else 0.0
         indices, forces = self.mapping.torques_to_urdf(self._torques - self._damping * joint_vel)
         p.setJointMotorControlArray(
             self.robot_id, indices, p.TORQUE_CONTROL, forces=forces, physicsClientId=self.client_id
