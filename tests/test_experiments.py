@@ -73,6 +73,8 @@ def test_two_epoch_run_writes_metrics_checkpoints_and_done(expert_path, tmp_path
     assert 0.0 <= rows[-1]["R_deterministic"] <= 1000.0 and 1 <= rows[-1]["length_stochastic"] <= 1000
     assert last["epoch"] == 2 and np.isfinite(rows[-1]["disc_loss"])
     assert json.loads((run / "config.json").read_text())["algorithm"] == "GAILfO"
+    progress = json.loads((run / "state.json").read_text())["training_progress"]  # saved for curricula
+    assert progress["global_step"] == 1600 and progress["iteration"] == 4  # 2 epochs x 2 fits of 400 steps
     best = json.loads((run / "best.json").read_text())  # the thesis picks agents on stochastic R
     assert best["metric"] == "R_stochastic"
     assert best["value"] == max(row["R_stochastic"] for row in rows)

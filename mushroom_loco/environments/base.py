@@ -129,7 +129,8 @@ class LocoEnv(Environment):
         return self.core.reset_all(states=[state])[0]
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, dict]:
-        self._single_world()
+        if self.core.n_worlds != 1:
+            self._single_world()
         action = self.core.check_action(action)
         if action.ndim != 1:
             raise ActionError(f"expected an action of shape {action.shape[-1:]}, got {action.shape}")

@@ -143,6 +143,7 @@ class LocoWorlds:
             hook.bind(self)
         n_threads = min(n_threads, n)
         self._chunks = [np.arange(i, n, n_threads) for i in range(n_threads)]
+        self._chunk_lists = [chunk.tolist() for chunk in self._chunks]  # cheaper to loop over
         # the calling thread steps the first chunk itself; the pool's threads step the others
         self._pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
 
@@ -205,7 +206,9 @@ class LocoWorlds:
             hook.after_step(self, ids)
 
         view = self.view()
-        absorbing = self.fall_check.check(self.qpos[:, self._z], view.rpy) & active
+        absorbing = self.fall_check.check(self.qpos[:, self._z], view.rpy)
+        if mask is not None:
+            absorbing &= active
         base_velocity = self.qvel[:, self._base_vel_xy]
         info = {"tracking_reward": velocity_tracking_metric(self.target_velocity, base_velocity)}
         reward = np.zeros(self.n_worlds)
@@ -218,7 +221,9 @@ class LocoWorlds:
             info.update({f"reward_group_{name}": value for name, value in groups.items()})
             for name, value in terms.items():
                 self.episode_sums[name][sel] += self.reward.weights[name] * value[sel]
-        info["timeout"] = (self.episode_step >= self.horizon) & active
+        info["timeout"] = self.episode_step >= self.horizon
+        if mask is not None:
+            info["timeout"] &= active
 
         for hook, every in zip(self.hooks, self._interval_steps):
             if every:
@@ -312,7 +317,7 @@ class LocoWorlds:
         return np.array([data.actuator_force for data in self.datas])
 
     def _run_physics(self, active: np.ndarray | None) -> None:
-        chunks = self._chunks if active is None else [chunk[active[chunk]] for chunk in self._chunks]
+        chunks = self._chunk_lists if active is None else [chunk[active[chunk]] for chunk in self._chunks]
         step = self._step_substep_law if self.control.per_substep else self._step_actuators
         others = [] if self._pool is None else [self._pool.submit(step, c) for c in chunks[1:] if len(c)]
         step(chunks[0])

@@ -189,12 +189,13 @@ class Observation:
             start += size
         self.dim = start
         self.goal_dim = sizes.goal_dim
+        self._blocks = [(self.slices[part], term) for part, term in zip(self.parts, self._terms)]
 
     def __call__(self, view: StateView, rngs: list[np.random.Generator] | None = None) -> np.ndarray:
         """(N, dim) observations of a view; noise is drawn from the worlds' ``rngs`` if given."""
         out = np.empty((view.n, self.dim))
-        for part, term in zip(self.parts, self._terms):
-            out[:, self.slices[part]] = term(view)
+        for block, term in self._blocks:
+            out[:, block] = term(view)
         if rngs is not None and self.noise:
             for part, std in self.noise.items():
                 block = self.slices[part]

@@ -118,13 +118,12 @@ class StateView:
     # orientation ------------------------------------------------------------------------------
     @property
     def rpy(self) -> np.ndarray:
-        """Roll, pitch, yaw (N, 3), intrinsic z-y-x."""
-
-        def compute() -> np.ndarray:
+        """Roll, pitch, yaw (N, 3), intrinsic z-y-x (computed once per view: obs and fall check)."""
+        rpy = self._cache.get("rpy")
+        if rpy is None:
             quats = self.qpos[:, self.idx.quat]
-            return quat_to_rpy(quats[0])[None] if len(quats) == 1 else quat_to_rpy(quats)
-
-        return self.cached("rpy", compute)
+            rpy = self._cache["rpy"] = quat_to_rpy(quats[0])[None] if len(quats) == 1 else quat_to_rpy(quats)
+        return rpy
 
     @property
     def base_rotation(self) -> np.ndarray:

@@ -129,6 +129,11 @@ def experiment(
         agent = algo(env.info, demos, policy_config, disc_config, seed=seed)
     rows = read_metrics(run_dir)[: state["epoch"]]
     core = VectorCore(agent, core_env) if n_envs > 1 else Core(agent, core_env)
+    # the training-progress signal (curricula, decaying schedules) continues where it stopped
+    progress = state.get("training_progress", {"global_step": state["env_steps"], "iteration": 0})
+    env.core.progress.load_state_dict(progress)
+    if n_envs > 1:
+        core.global_step = progress["global_step"]
     writer = _tensorboard(run_dir)
     row: dict = rows[-1] if rows else {}
     for epoch in range(state["epoch"] + 1, n_epochs + 1):
@@ -136,6 +141,8 @@ def experiment(
         fits_before = len(agent.fit_log)
         core.learn(n_steps=n_steps_per_epoch, n_steps_per_fit=n_steps_per_fit, quiet=True)
         state["env_steps"] += n_steps_per_epoch
+        env.core.progress.global_step = state["env_steps"]  # Core (one world) does not count steps itself
+        env.core.progress.iteration += len(agent.fit_log) - fits_before
         row = {"epoch": epoch, "env_steps": state["env_steps"]}
         for mode in ("stochastic", "deterministic"):
             agent.deterministic = mode == "deterministic"
@@ -160,6 +167,7 @@ def experiment(
         if epoch % checkpoint_every == 0 or epoch == n_epochs:
             agent.save(run_dir / f"agent_epoch_{epoch}.msh")
             state["epoch"] = epoch
+            state["training_progress"] = env.core.progress.state_dict()
             _write_json(run_dir / "state.json", state)
         print(
             f"[{run_dir}] epoch {epoch}: R {row['R_deterministic']:.1f} (stoch {row['R_stochastic']:.1f}), "
