@@ -194,15 +194,20 @@ def test_stateful_reward_term_resets_with_its_world():
     batched.reset(mask=np.array([True, False]))
     np.testing.assert_array_equal(term.air_time[0], 0.0)
     np.testing.assert_array_equal(term.air_time[1], before[1])
-    assert len(batched.core.finished_episodes) == 1  # world 0's episode sums were logged
+    assert len(batched.core.finished_episodes) == 0  # a reset that cuts an episode logs nothing
 
 
 def test_timeouts_are_not_absorbing_in_the_single_env_and_vector_core_dataset():
-    env = LocoEnv.make(ENV, seed=0, horizon=5)
+    env = LocoEnv.make(ENV, seed=0, horizon=5, reward={"alive": 1.0, "velocity_tracking": 2.0})
     env.reset()
     flags = [env.step(stand_action(env))[2:] for _ in range(5)]
     assert [absorbing for absorbing, _ in flags] == [False] * 5
     assert [info["timeout"] for _, info in flags] == [False] * 4 + [True]
+    (episode,) = env.core.finished_episodes  # the time-out ended the episode: its term sums are logged
+    assert episode["alive"] == 5.0
+    assert episode["velocity_tracking"] == pytest.approx(
+        2.0 * sum(i["reward_velocity_tracking"] for _, i in flags)
+    )
 
     class Hold:
         policy = None
@@ -251,3 +256,22 @@ def test_bad_core_options_raise():
         RandomizationRanges(body_mass=(1.2, 0.8))
     with pytest.raises(RuntimeError, match="BatchedLocoEnv"):
         LocoEnv.make(ENV, n_worlds=2).reset()
+
+
+def test_observation_noise_is_per_term_on_live_states_only_and_seeded():
+    noise = {"policy": {"joint_vel": 0.5}}
+    runs = []
+    for _ in range(2):
+        env = LocoEnv.make(ENV, seed=3, observation_noise=noise)
+        env.reset()
+        obs, *_ = env.step(stand_action(env))
+        runs.append(obs)
+    clean = env.obs_from_state(env.data.qpos, env.data.qvel, env.goal)
+    block = env.observation.slices["joint_vel"]
+    np.testing.assert_array_equal(runs[0], runs[1])  # same seed, same noise
+    others = np.ones(env.observation.dim, dtype=bool)
+    others[block] = False
+    np.testing.assert_array_equal(obs[others], clean[others])  # other terms untouched
+    assert 0.2 < np.std(obs[block] - clean[block]) < 1.0
+    with pytest.raises(ValueError, match="noise"):
+        LocoEnv.make(ENV, observation_noise={"policy": {"feet_pos_heading": 0.1}})

@@ -126,7 +126,8 @@ class LocoWorlds:
         self.episode_step = np.zeros(n, dtype=int)
         self.phase = np.zeros(n)
         self.episode_sums = {name: np.zeros(n) for name in self.reward.weights}
-        self.finished_episodes: deque[dict[str, float]] = deque(maxlen=10_000)  # weighted term sums
+        # weighted per-term sums of episodes that ended in a fall or a time-out, oldest first
+        self.finished_episodes: deque[dict[str, float]] = deque(maxlen=10_000)
         self.rngs = [np.random.default_rng(None if seed is None else seed + i) for i in range(n)]
         self._ctrl = np.zeros((n, self.model.nu))
         self._action_shape = (n_act,)
@@ -224,6 +225,9 @@ class LocoWorlds:
         info["timeout"] = self.episode_step >= self.horizon
         if mask is not None:
             info["timeout"] &= active
+        if self.episode_sums:  # log the per-term sums of episodes that end here (fall or time-out)
+            for i in np.flatnonzero(absorbing | info["timeout"]):
+                self.finished_episodes.append({name: float(s[i]) for name, s in self.episode_sums.items()})
 
         for hook, every in zip(self.hooks, self._interval_steps):
             if every:
@@ -307,9 +311,6 @@ class LocoWorlds:
         return steps
 
     def _close_episodes(self, ids: np.ndarray) -> None:
-        for i in ids:
-            if self.episode_step[i] > 0 and self.episode_sums:
-                self.finished_episodes.append({name: float(s[i]) for name, s in self.episode_sums.items()})
         for sums in self.episode_sums.values():
             sums[ids] = 0.0
 

@@ -35,7 +35,7 @@ class DirectionSpeedGoal:
         self,
         directions: tuple[float, ...] = (0.0,),
         speeds: tuple[float, ...] | None = None,
-        max_speed: float = 0.6,
+        max_speed: float = THESIS_SPEED_ELLIPSE.forward,
     ) -> None:
         if len(directions) == 0:
             raise ValueError("DirectionSpeedGoal needs at least one direction")

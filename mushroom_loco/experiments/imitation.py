@@ -144,12 +144,14 @@ def experiment(
         env.core.progress.global_step = state["env_steps"]  # Core (one world) does not count steps itself
         env.core.progress.iteration += len(agent.fit_log) - fits_before
         row = {"epoch": epoch, "env_steps": state["env_steps"]}
+        row.update(_episode_reward_sums(env.core))  # training episodes' per-term sums (env reward terms)
         for mode in ("stochastic", "deterministic"):
             agent.deterministic = mode == "deterministic"
             data, info = core.evaluate(n_episodes=n_eval_episodes, quiet=True, get_env_info=True)
             metrics = episode_metrics(data, info, env.info.gamma)
             row.update({f"{key}_{mode}": value for key, value in metrics.items()})
         agent.deterministic = False
+        env.core.finished_episodes.clear()  # evaluation episodes are not training episodes
         row.update(_discriminator_stats(agent.fit_log[fits_before:]))
         state["wall_time"] += time.perf_counter() - t0
         row["wall_time"] = state["wall_time"]
@@ -210,6 +212,17 @@ def _make_envs(env_name: str, dataset, n_envs: int, seed: int):
         return batched.env, batched
     env = LocoEnv.make(env_name, dataset=dataset, seed=seed)
     return env, env
+
+
+def _episode_reward_sums(core) -> dict[str, float]:
+    """Mean weighted per-term sums of the episodes that ended since the last call (then forgotten)."""
+    episodes = list(core.finished_episodes)
+    core.finished_episodes.clear()
+    names = core.reward.weights
+    return {
+        f"episode_reward_{name}": float(np.mean([e[name] for e in episodes])) if episodes else float("nan")
+        for name in names
+    }
 
 
 def _discriminator_stats(fit_logs: list[dict]) -> dict[str, float]:
