@@ -12,7 +12,15 @@ setup(
     long_description_content_type="text/markdown",
     python_requires=">=3.10",
     packages=find_packages(include=["mushroom_loco", "mushroom_loco.*"]),
-    package_data={"mushroom_loco": ["robots/*/*.xml"]},
+    package_data={
+        "mushroom_loco": [
+            "robots/*/*.xml",
+            # converted reference motions and their licence note (robots/go2/reference/README.md)
+            "robots/*/reference/*.npz",
+            "robots/*/reference/README.md",
+            "robots/*/reference/LICENSE",
+        ]
+    },
     include_package_data=True,
     install_requires=[
         "mushroom-rl==1.10.1",  # 1.10.2 pins old torch and numpy exactly

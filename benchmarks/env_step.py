@@ -40,8 +40,9 @@ def time_floor(env: LocoEnv, start, ctrls: np.ndarray, n_substeps: int) -> float
     return time.perf_counter() - t0
 
 
-def bench(env_name: str, n_steps: int, repeats: int, seed: int = 0) -> dict:
-    env = LocoEnv.make(env_name, seed=seed)
+def bench(env_name: str, n_steps: int, repeats: int, seed: int = 0, label: str = "", **env_kwargs) -> dict:
+    env = LocoEnv.make(env_name, seed=seed, **env_kwargs)
+    env.core.progress.action_prior_weight = 1.0  # reference tasks follow their clip (no-op elsewhere)
     rng = np.random.default_rng(seed)
     if env.control.name == "position":
         base = env.control.action_for_pose(env.robot.default_pose)
@@ -57,7 +58,7 @@ def bench(env_name: str, n_steps: int, repeats: int, seed: int = 0) -> dict:
         floor_times.append(time_floor(env, start, ctrls, n_substeps))
     t_env, t_floor = float(np.median(env_times)), float(np.median(floor_times))
     return {
-        "env": env_name,
+        "env": env_name + label,
         "control_steps": n_steps,
         "env_steps_per_s": n_steps / t_env,
         "floor_steps_per_s": n_steps / t_floor,
@@ -76,19 +77,28 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--json", type=str, default=None, help="also write the results here")
     parser.add_argument("--smoke", action="store_true", help="tiny run (CI): checks the script works")
+    parser.add_argument(
+        "--go2", action="store_true", help="also the APEX Go2 tasks, DR and pushes on and off"
+    )
     args = parser.parse_args()
     steps, repeats = (200, 1) if args.smoke else (args.steps, args.repeats)
 
     rows = [
         bench(name, steps, repeats) for name in ("UnitreeA1.straight.torque", "UnitreeA1.straight.position")
     ]
+    if args.go2:  # per-substep PD law in Python; the floor steps the same model with one ctrl per step
+        rows += [
+            bench("UnitreeGo2.trot", steps, repeats, label=" (DR+push)"),
+            bench("UnitreeGo2.trot", steps, repeats, label=" (plain)", randomization=None, pushes=False),
+            bench("UnitreeGo2.velocity", steps, repeats, label=" (DR+push)"),
+        ]
     print(
-        f"{'env':<30}{'env steps/s':>13}{'floor steps/s':>15}{'env µs':>9}{'floor µs':>10}"
+        f"{'env':<34}{'env steps/s':>13}{'floor steps/s':>15}{'env µs':>9}{'floor µs':>10}"
         f"{'mj_step µs':>12}{'overhead':>10}"
     )
     for r in rows:
         print(
-            f"{r['env']:<30}{r['env_steps_per_s']:>13.0f}{r['floor_steps_per_s']:>15.0f}"
+            f"{r['env']:<34}{r['env_steps_per_s']:>13.0f}{r['floor_steps_per_s']:>15.0f}"
             f"{r['env_us_per_step']:>9.1f}{r['floor_us_per_step']:>10.1f}{r['mj_step_us']:>12.2f}"
             f"{100 * r['python_overhead_fraction']:>9.1f}%"
         )

@@ -95,8 +95,9 @@ def test_pd_law_with_action_prior_is_pd_plus_the_prior_torque():
     kp, kd = np.asarray(robot.kp), np.asarray(robot.kd)
     pd = kp * (robot.default_qpos[7:] + 0.1 - q) - kd * qd
     np.testing.assert_allclose(law.substep_torques(np.arange(2), q, qd, np.zeros(2)), pd)
-    law.prior_weight = 0.7
+    law.prior_weight = 0.7  # the core sets it from the training progress before each step
     law.prior_targets[:] = robot.default_qpos[7:] - 0.2
+    law.begin_step(action, np.arange(2))
     expected = np.clip(
         pd + 0.7 * kp * (robot.default_qpos[7:] - 0.2 - q),
         -np.asarray(robot.torque_limits),

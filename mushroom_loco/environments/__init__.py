@@ -9,6 +9,7 @@ from mushroom_loco.environments.registry import ENVIRONMENTS, UnknownEnvironment
 from mushroom_loco.environments.rewards import Reward
 from mushroom_loco.environments.termination import FallCheck, FallLimits
 from mushroom_loco.environments.unitree_a1 import A1_TASKS, THESIS_FALL_LIMITS, UnitreeA1
+from mushroom_loco.environments.unitree_go2 import GO2_TASKS, UnitreeGo2
 
 __all__ = [
     "A1_TASKS",
@@ -21,6 +22,7 @@ __all__ = [
     "EIGHT_DIRECTIONS",
     "ENVIRONMENTS",
     "FallCheck",
+    "GO2_TASKS",
     "FallLimits",
     "InitialState",
     "LocoEnv",
@@ -30,6 +32,7 @@ __all__ = [
     "THESIS_FALL_LIMITS",
     "TorqueControl",
     "UnitreeA1",
+    "UnitreeGo2",
     "UnknownEnvironmentError",
     "ellipse_speed",
     "make_control",

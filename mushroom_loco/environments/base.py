@@ -42,6 +42,8 @@ class LocoEnv(Environment):
         observation_parts (tuple): terms of the policy observation, see ``observation.py``;
         observation_groups (dict, None): further groups, e.g. {"critic": (...)}, in info["obs_<g>"];
         observation_noise (dict, None): {group: {term: std}} noise on live observations;
+        observation_scales (dict, None): {group: {term: factor}};
+        fall_contact_bodies (tuple[str, ...]): bodies whose contact with the floor is a fall;
         hooks (tuple[Hook, ...]): on-reset / interval / after-step pieces;
         timestep (float, 0.001): physics step in s (1 kHz as in the thesis);
         contact_model (str, "fast"): contact/solver settings, see ``contact_models.py``;
@@ -64,6 +66,8 @@ class LocoEnv(Environment):
         observation_parts: tuple[str, ...] = DEFAULT_PARTS,
         observation_groups: dict[str, tuple[str, ...]] | None = None,
         observation_noise: dict[str, dict[str, float]] | None = None,
+        observation_scales: dict[str, dict[str, float]] | None = None,
+        fall_contact_bodies: tuple[str, ...] = (),
         hooks: tuple[Hook, ...] = (),
         timestep: float = 0.001,
         contact_model: str = "fast",
@@ -86,6 +90,8 @@ class LocoEnv(Environment):
             observation_noise or {},
             tuple(hooks),
             contact_model,
+            observation_scales or {},
+            tuple(fall_contact_bodies),
         )
         self.core = LocoWorlds(pieces, n_worlds, timestep, n_substeps, horizon, seed, n_threads)
         self.robot, self.control, self.goal_space = robot, control, goal

@@ -98,24 +98,28 @@ class PositionControl(ControlMode):
 class PDControl(ControlMode):
     """PD position control computed at every physics substep, with an additive action prior:
 
-        τ = clip(kp·(q0 + s·a − q) − kd·q̇ + w·kp·(q_ref − q), ±τ_max)
+        τ = clip(m·(kp·(q0 + s·a − q + δ) − kd·q̇ + w·kp·(q_ref − q)), ±τ_max)
 
     (APEX, seed 000, eq. 2: the prior torque w·Kp(q_ref − q) pulls towards a reference pose
-    with a weight w the training schedule decays; w = 0 is the deployment controller).
-    ``kp``/``kd`` are per-world (N, n_joints) arrays so that randomization can scale them.
+    with a weight w the training schedule decays; w = 0 is the deployment controller; the core
+    sets w from ``TrainingProgress.action_prior_weight`` before each step). ``kp``, ``kd``, the
+    motor offsets δ and strengths m are per-world (N, n_joints) arrays that randomization sets
+    (as the APEX authors' code: offsets inside the P term, strength on the total).
 
     Args:
         robot (RobotSpec): gains, torque limits, default pose q0;
-        action_scale (float, 0.25): s, rad per unit action.
+        action_scale (float, 0.25): s, rad per unit action;
+        default_pose (tuple, None): q0 if not the spec's standing pose.
     """
 
     name = "pd"
     per_substep = True
 
-    def __init__(self, robot: RobotSpec, action_scale: float = 0.25) -> None:
+    def __init__(self, robot: RobotSpec, action_scale: float = 0.25, default_pose=None) -> None:
         self._robot = robot
         self.action_scale = action_scale
-        self.default_pose = np.asarray(robot.default_pose, dtype=float)
+        pose = robot.default_pose if default_pose is None else default_pose
+        self.default_pose = np.asarray(pose, dtype=float)
         self.torque_limits = np.asarray(robot.torque_limits, dtype=float)
         self.prior_weight = 0.0
         self.bind(1)
@@ -125,6 +129,9 @@ class PDControl(ControlMode):
         self.kd = np.tile(np.asarray(self._robot.kd, dtype=float), (n_worlds, 1))
         self.targets = np.tile(self.default_pose, (n_worlds, 1))
         self.prior_targets = np.tile(self.default_pose, (n_worlds, 1))
+        self.motor_offsets = np.zeros_like(self.kp)
+        self.motor_strengths = np.ones_like(self.kp)
+        self._a, self._b, self._c = np.zeros_like(self.kp), np.zeros_like(self.kp), np.zeros_like(self.kp)
 
     def _set_actuator(self, actuator: mujoco.MjsActuator, robot: RobotSpec, i: int) -> None:
         TorqueControl._set_actuator(self, actuator, robot, i)
@@ -133,17 +140,22 @@ class PDControl(ControlMode):
         raise TypeError("PDControl computes torques per substep; the core calls substep_torques")
 
     def begin_step(self, action: np.ndarray, ids: np.ndarray) -> None:
-        """Targets q0 + s·clip(a) of worlds ``ids`` for the coming control step."""
+        """Targets q0 + s·clip(a) of worlds ``ids`` for the coming control step, and the law folded
+        into τ = A − B·q − C·q̇ (A = m·kp·(target + δ + w·q_ref), B = m·kp·(1 + w), C = m·kd) so that
+        each substep costs three products."""
         self.targets[ids] = self.default_pose + self.action_scale * np.clip(action, -1.0, 1.0)
+        kp, strength, w = self.kp[ids], self.motor_strengths[ids], self.prior_weight
+        self._a[ids] = (
+            strength * kp * (self.targets[ids] + self.motor_offsets[ids] + w * self.prior_targets[ids])
+        )
+        self._b[ids] = strength * kp * (1.0 + w)
+        self._c[ids] = strength * self.kd[ids]
 
     def substep_torques(
         self, ids: np.ndarray, joint_pos: np.ndarray, joint_vel: np.ndarray, time: np.ndarray
     ) -> np.ndarray:
         """Torques (len(ids), n_joints) from the joint state of this substep (and its sim time)."""
-        kp = self.kp[ids]
-        tau = kp * (self.targets[ids] - joint_pos) - self.kd[ids] * joint_vel
-        if self.prior_weight:
-            tau += self.prior_weight * kp * (self.prior_targets[ids] - joint_pos)
+        tau = self._a[ids] - self._b[ids] * joint_pos - self._c[ids] * joint_vel
         return np.clip(tau, -self.torque_limits, self.torque_limits)
 
 

@@ -59,6 +59,8 @@ class WorldPieces:
     observation_noise: dict[str, dict[str, float]] = field(default_factory=dict)
     hooks: tuple[Hook, ...] = ()
     contact_model: str = "fast"
+    observation_scales: dict[str, dict[str, float]] = field(default_factory=dict)
+    fall_contact_bodies: tuple[str, ...] = ()  # a contact of these bodies with the floor is a fall
 
 
 class LocoWorlds:
@@ -108,12 +110,14 @@ class LocoWorlds:
         self.initial_state = pieces.initial_state or DefaultPose(self.robot.default_qpos, self.model.nv)
         sizes = observation_sizes(self.robot, self.goal_space.dim)
         self.observations = {
-            group: Observation(sizes, tuple(parts), pieces.observation_noise.get(group))
+            group: Observation(
+                sizes, tuple(parts), pieces.observation_noise.get(group), pieces.observation_scales.get(group)
+            )
             for group, parts in pieces.observations.items()
         }
-        unknown = set(pieces.observation_noise) - set(self.observations)
+        unknown = (set(pieces.observation_noise) | set(pieces.observation_scales)) - set(self.observations)
         if unknown:
-            raise ValueError(f"observation noise for unknown groups {sorted(unknown)}")
+            raise ValueError(f"observation noise or scales for unknown groups {sorted(unknown)}")
         self.observation = self.observations["policy"]
 
         n, n_act = n_worlds, self.robot.n_joints
@@ -136,6 +140,9 @@ class LocoWorlds:
         self._all_ids = np.arange(n)
         self._all_active = np.ones(n, dtype=bool)
         self._interval_steps = [self._steps_of(hook.interval) for hook in self.hooks]
+        self._heading_goal = getattr(self.goal_space, "frame", "world") == "heading"
+        self._fall_geoms = self._geoms_of(pieces.fall_contact_bodies) if pieces.fall_contact_bodies else None
+        self._floor = self.model.geom("floor").id if self._fall_geoms is not None else -1
         self._view: StateView | None = None
 
         self.control.bind(n)
@@ -198,6 +205,7 @@ class LocoWorlds:
         self.previous_action[sel] = self.action[sel]
         self.action[sel] = actions[sel]
         if self.control.per_substep:
+            self.control.prior_weight = self.progress.action_prior_weight
             self.control.begin_step(actions[sel], sel)
         else:
             self._ctrl[:] = self.control.ctrl(actions)
@@ -208,9 +216,13 @@ class LocoWorlds:
 
         view = self.view()
         absorbing = self.fall_check.check(self.qpos[:, self._z], view.rpy)
+        if self._fall_geoms is not None:
+            absorbing |= self._floor_contacts()
         if mask is not None:
             absorbing &= active
         base_velocity = self.qvel[:, self._base_vel_xy]
+        if self._heading_goal:  # commands in the yaw-aligned frame (velocity commands)
+            base_velocity = view.to_heading(self.qvel[:, self._idx.lin_vel])[:, :2]
         info = {"tracking_reward": velocity_tracking_metric(self.target_velocity, base_velocity)}
         reward = np.zeros(self.n_worlds)
         if self.reward.weights:
@@ -313,6 +325,21 @@ class LocoWorlds:
     def _close_episodes(self, ids: np.ndarray) -> None:
         for sums in self.episode_sums.values():
             sums[ids] = 0.0
+
+    def _geoms_of(self, bodies: tuple[str, ...]) -> np.ndarray:
+        ids = {self.model.body(name).id for name in bodies}
+        return np.array([g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] in ids])
+
+    def _floor_contacts(self) -> np.ndarray:
+        """(N,) whether a geom of the fall bodies touches the floor."""
+        out = np.zeros(self.n_worlds, dtype=bool)
+        for i, data in enumerate(self.datas):
+            n = data.ncon
+            if n:
+                g1, g2 = data.contact.geom1[:n], data.contact.geom2[:n]
+                other = np.where(g1 == self._floor, g2, np.where(g2 == self._floor, g1, -1))
+                out[i] = np.isin(other, self._fall_geoms).any()
+        return out
 
     def _torques(self) -> np.ndarray:
         return np.array([data.actuator_force for data in self.datas])

@@ -31,13 +31,19 @@ class TrainingProgress:
 
     global_step: int = 0  # environment steps collected over all worlds
     iteration: int = 0  # policy updates (fits) made
+    action_prior_weight: float = 0.0  # w of an action-prior control law (APEX decays it; 0: deployment)
 
-    def state_dict(self) -> dict[str, int]:
-        return {"global_step": int(self.global_step), "iteration": int(self.iteration)}
+    def state_dict(self) -> dict[str, float]:
+        return {
+            "global_step": int(self.global_step),
+            "iteration": int(self.iteration),
+            "action_prior_weight": float(self.action_prior_weight),
+        }
 
-    def load_state_dict(self, state: dict[str, int]) -> None:
+    def load_state_dict(self, state: dict[str, float]) -> None:
         self.global_step = int(state["global_step"])
         self.iteration = int(state["iteration"])
+        self.action_prior_weight = float(state.get("action_prior_weight", 0.0))
 
 
 class Hook:

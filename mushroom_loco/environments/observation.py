@@ -20,6 +20,7 @@ Terms (``OBSERVATION_TERMS``):
   goal                 the goal / command vector (goal_dim)
   last_action          the action of the last step (n_actions)
   phase                sin, cos of 2π·phase (2)
+  phase_linear         the phase φ ∈ [0, 1) itself (APEX's phase variable) (1)
   feet_pos_heading     feet sites relative to the base, heading frame, forward kinematics (3·n_feet)
   foot_contacts        foot contact flags (n_feet)
   foot_forces          world-frame foot contact forces (3·n_feet)
@@ -141,6 +142,11 @@ def phase(view: StateView) -> np.ndarray:
     return np.stack([np.sin(angle), np.cos(angle)], axis=-1)
 
 
+@observation_term("phase_linear", lambda s: 1)
+def phase_linear(view: StateView) -> np.ndarray:
+    return view.phase[:, None]
+
+
 @observation_term("feet_pos_heading", lambda s: 3 * s.n_feet)
 def feet_pos_heading(view: StateView) -> np.ndarray:
     relative = view.site_positions(view.robot.feet) - view.qpos[:, view.layout.base_pos][:, None, :]
@@ -163,11 +169,16 @@ class Observation:
     Args:
         sizes (ObsSizes): robot/goal/action sizes the terms depend on;
         parts (tuple[str, ...]): term names, see ``OBSERVATION_TERMS``;
-        noise (dict[str, float], None): std of Gaussian noise added to a term on live states.
+        noise (dict[str, float], None): std of Gaussian noise added to a term on live states;
+        scales (dict[str, float], None): factors a term is multiplied by (e.g. legged_gym's obs scales).
     """
 
     def __init__(
-        self, sizes: ObsSizes, parts: tuple[str, ...] = DEFAULT_PARTS, noise: dict[str, float] | None = None
+        self,
+        sizes: ObsSizes,
+        parts: tuple[str, ...] = DEFAULT_PARTS,
+        noise: dict[str, float] | None = None,
+        scales: dict[str, float] | None = None,
     ) -> None:
         for part in parts:
             if part not in OBSERVATION_TERMS:
@@ -178,8 +189,14 @@ class Observation:
         noise = dict(noise or {})
         if set(noise) - set(parts) or any(not std >= 0.0 for std in noise.values()):
             raise ValueError(f"noise must map terms of this group {parts} to stds >= 0, got {noise}")
+        scales = dict(scales or {})
+        if set(scales) - set(parts):
+            raise ValueError(
+                f"scales name terms outside this group {parts}: {sorted(set(scales) - set(parts))}"
+            )
         self.parts = tuple(parts)
         self.noise = noise
+        self.scales = scales
         self._terms = [OBSERVATION_TERMS.get(part).compute for part in self.parts]
         self.slices: dict[str, slice] = {}
         start = 0
@@ -190,12 +207,15 @@ class Observation:
         self.dim = start
         self.goal_dim = sizes.goal_dim
         self._blocks = [(self.slices[part], term) for part, term in zip(self.parts, self._terms)]
+        self._scaled = [(self.slices[part], scale) for part, scale in scales.items()]
 
     def __call__(self, view: StateView, rngs: list[np.random.Generator] | None = None) -> np.ndarray:
         """(N, dim) observations of a view; noise is drawn from the worlds' ``rngs`` if given."""
         out = np.empty((view.n, self.dim))
         for block, term in self._blocks:
             out[:, block] = term(view)
+        for block, scale in self._scaled:
+            out[:, block] *= scale
         if rngs is not None and self.noise:
             for part, std in self.noise.items():
                 block = self.slices[part]

@@ -64,10 +64,11 @@ class FunctionTerm(RewardTerm):
 
 class FeetAirTime(RewardTerm):
     """Σ_feet (t_air − threshold) at each touchdown (legged_gym's feet air time): rewards steps
-    that stay in the air longer than ``threshold`` seconds. Keeps each foot's air time per world."""
+    that stay in the air longer than ``threshold`` seconds, with ``command_threshold`` only while
+    the commanded xy speed exceeds it. Keeps each foot's air time per world."""
 
-    def __init__(self, threshold: float = 0.5) -> None:
-        self.threshold = threshold
+    def __init__(self, threshold: float = 0.5, command_threshold: float | None = None) -> None:
+        self.threshold, self.command_threshold = threshold, command_threshold
         self.air_time = np.zeros((0, 0))
 
     def bind(self, n_worlds: int, n_feet: int) -> None:
@@ -84,6 +85,8 @@ class FeetAirTime(RewardTerm):
         self.air_time += ctx.dt * active
         touchdown = contact & ~self._was_in_contact & active
         value = np.sum((self.air_time - self.threshold) * touchdown, axis=-1)
+        if self.command_threshold is not None:  # APEX: only while asked to move
+            value = value * (np.linalg.norm(ctx.view.goal[:, :2], axis=-1) > self.command_threshold)
         self.air_time[contact & active] = 0.0
         self._was_in_contact = np.where(active, contact, self._was_in_contact)
         return value

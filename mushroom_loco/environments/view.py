@@ -198,21 +198,44 @@ class StateView:
         if self._contacts is not None:
             return np.asarray(self._contacts, dtype=bool)
         datas = self.require("contacts (a live env or a dataset with 'contacts')", self.datas)
-        return self.cached("foot_contacts", lambda: self._live_foot_forces(datas)[1])
+
+        def compute() -> np.ndarray:
+            feet = np.array([self.model.geom(name).id for name in self.robot.foot_geoms])
+            out = np.zeros((len(datas), len(feet)), dtype=bool)
+            for i, data in enumerate(datas):
+                n = data.ncon
+                if n:
+                    out[i] = np.isin(feet, data.contact.geom1[:n]) | np.isin(feet, data.contact.geom2[:n])
+            return out
+
+        return self.cached("foot_contacts", compute)
 
     @property
     def foot_forces(self) -> np.ndarray:
         """(N, n_feet, 3) world-frame contact forces on the feet, summed over their contacts."""
         datas = self.require("contact forces (a live env)", self.datas)
-        return self.cached("foot_forces", lambda: self._live_foot_forces(datas)[0])
+        return self.cached("foot_forces", lambda: self._live_foot_forces(datas))
 
-    def _live_foot_forces(self, datas: Sequence[mujoco.MjData]) -> tuple[np.ndarray, np.ndarray]:
-        key = "live_foot_forces"
-        if key in self._cache:
-            return self._cache[key]
+    @property
+    def foot_velocities(self) -> np.ndarray:
+        """(N, n_feet, 3) world-frame linear velocities of the feet sites (live views)."""
+        datas = self.require("foot velocities (a live env)", self.datas)
+
+        def compute() -> np.ndarray:
+            sites = [self.model.site(name).id for name in self.robot.feet]
+            out = np.empty((len(datas), len(sites), 3))
+            twist = np.zeros(6)
+            for i, data in enumerate(datas):
+                for k, site in enumerate(sites):
+                    mujoco.mj_objectVelocity(self.model, data, mujoco.mjtObj.mjOBJ_SITE, site, twist, 0)
+                    out[i, k] = twist[3:]
+            return out
+
+        return self.cached("foot_velocities", compute)
+
+    def _live_foot_forces(self, datas: Sequence[mujoco.MjData]) -> np.ndarray:
         feet = np.array([self.model.geom(name).id for name in self.robot.foot_geoms])
         forces = np.zeros((len(datas), len(feet), 3))
-        touching = np.zeros((len(datas), len(feet)), dtype=bool)
         local = np.zeros(6)
         for i, data in enumerate(datas):
             for c in range(data.ncon):
@@ -223,6 +246,4 @@ class StateView:
                         mujoco.mj_contactForce(self.model, data, c, local)
                         frame = contact.frame.reshape(3, 3)  # rows: normal, tangents (world)
                         forces[i, hits[0]] += sign * (frame.T @ local[:3])
-                        touching[i, hits[0]] = True
-        self._cache[key] = (forces, touching)
-        return forces, touching
+        return forces

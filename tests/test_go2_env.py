@@ -1,0 +1,189 @@
+"""The APEX Go2 environment: observation layout, PD + prior torques at each substep, reference
+clips (kinematic replay scores the imitation terms at their maximum, RSI + prior stands), falls
+vs time-outs, domain randomization and pushes per world, mushroom-rl Core, batched = single."""
+
+import numpy as np
+import pytest
+from mushroom_rl.core import Agent, Core
+
+from mushroom_loco.environments import LocoEnv
+from mushroom_loco.environments.perturbations import VelocityPush
+from mushroom_loco.environments.randomization import APEX_RANDOMIZATION
+from mushroom_loco.environments.rewards import RewardContext
+from mushroom_loco.environments.unitree_go2 import APEX_DEFAULT_POSE, GO2_TASKS
+from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.view import StateView
+
+REFERENCE_TASKS = ("trot", "pace", "pronk", "canter", "multi")
+QUIET = dict(randomization=None, pushes=False)
+
+
+def test_tasks_are_registered_with_the_apex_timing():
+    assert set(GO2_TASKS.names()) == {"trot", "pace", "pronk", "canter", "multi", "velocity"}
+    env = LocoEnv.make("UnitreeGo2.trot")
+    assert env.info.dt == pytest.approx(0.02) and env.model.opt.timestep == pytest.approx(0.005)
+    assert env.info.horizon == 1000  # 20 s
+    np.testing.assert_allclose(env.control.default_pose, APEX_DEFAULT_POSE)
+
+
+def test_observation_dimensions_and_order():
+    env = LocoEnv.make("UnitreeGo2.velocity", seed=0, **QUIET)
+    assert env.observation.parts == ("projected_gravity", "goal", "joint_pos_rel", "joint_vel", "last_action")
+    assert env.observation.dim == 42 and env.core.observations["critic"].dim == 48
+    obs = env.reset()
+    np.testing.assert_allclose(obs[0:3], [0.0, 0.0, -1.0], atol=1e-9)  # level at reset
+    np.testing.assert_allclose(obs[3:6], env.goal * [2.0, 2.0, 0.25])  # scaled command
+    np.testing.assert_allclose(obs[6:18], 0.0, atol=1e-12)  # at the default pose
+    action = np.linspace(-0.5, 0.5, 12)
+    obs, _, _, info = env.step(action)
+    np.testing.assert_array_equal(obs[30:42], action)  # previous action, unscaled
+    critic = info["obs_critic"]
+    body_velocity = env.core.view().to_base(env.data.qvel[None, :3])[0]
+    np.testing.assert_allclose(critic[0:3], 2.0 * body_velocity)
+    np.testing.assert_allclose(critic[3:6], 0.25 * env.data.qvel[3:6])
+    np.testing.assert_allclose(critic[6:], obs)
+    trot = LocoEnv.make("UnitreeGo2.trot", seed=0, **QUIET)
+    obs = trot.reset()
+    assert trot.observation.dim == 43 and obs[42] == trot.reference.frame[0] / trot.reference.length
+
+
+def test_pd_and_prior_torque_equal_the_formula_at_every_substep():
+    env = LocoEnv.make("UnitreeGo2.trot", seed=3, pushes=False)  # randomization on: offsets, strengths
+    env.reset()
+    env.core.progress.action_prior_weight = 0.6
+    law, calls = env.control, []
+    original = law.substep_torques
+
+    def recording(ids, q, qd, time):
+        tau = original(ids, q, qd, time)
+        calls.append((q.copy(), qd.copy(), tau.copy()))
+        return tau
+
+    law.substep_torques = recording
+    action = np.full(12, 0.3)
+    prior = law.prior_targets[0].copy()
+    env.step(action)
+    assert len(calls) == 4  # 4 substeps
+    kp, kd, offset, strength = law.kp[0], law.kd[0], law.motor_offsets[0], law.motor_strengths[0]
+    assert np.all(offset != 0.0) and np.all(strength != 1.0)
+    limits = np.asarray(env.robot.torque_limits)
+    for q, qd, tau in calls:
+        pd = kp * (np.asarray(APEX_DEFAULT_POSE) + 0.25 * action - q[0] + offset) - kd * qd[0]
+        expected = np.clip(strength * (pd + 0.6 * kp * (prior - q[0])), -limits, limits)
+        np.testing.assert_allclose(tau[0], expected, rtol=1e-12)
+
+
+@pytest.mark.parametrize("task", REFERENCE_TASKS)
+def test_kinematic_replay_scores_the_imitation_terms_at_their_maximum(task):
+    env = LocoEnv.make(f"UnitreeGo2.{task}", seed=0, **QUIET)
+    env.reset()
+    reference = env.reference
+    rows = np.arange(0, reference.length, 37)
+    clip = reference.clip
+    view = StateView(env.layout, env.robot, env.model, clip.qpos[rows], clip.qvel[rows], clip.goals[rows])
+    reference.frame = rows  # the replayed frames are where each "world" stands in the clip
+    ctx = RewardContext(
+        view, np.zeros(len(rows), bool), None, None, None, env.info.dt, np.ones(len(rows), bool)
+    )
+    for name in ("imitation_joint_angles", "imitation_foot_positions"):
+        values = env.core.reward.terms[name](ctx)
+        assert values.min() > 0.999, (name, values.min())
+    np.testing.assert_allclose(env.core.reward.terms["body_height"](ctx), 0.0, atol=1e-20)
+
+
+@pytest.mark.parametrize("task", REFERENCE_TASKS)
+def test_reference_state_init_with_the_full_prior_and_zero_action_stays_up_two_seconds(task):
+    env = LocoEnv.make(f"UnitreeGo2.{task}", seed=1, **QUIET)
+    env.core.progress.action_prior_weight = 1.0
+    for _ in range(3):
+        env.reset()
+        start = env.reference.frame[0]
+        for _ in range(100):
+            _, _, absorbing, _ = env.step(np.zeros(12))
+            assert not absorbing
+        assert env.reference.frame[0] == (start + 100) % env.reference.length
+
+
+def test_base_contact_is_absorbing_and_the_horizon_is_not():
+    env = LocoEnv.make("UnitreeGo2.velocity", seed=0, horizon=5, **QUIET)
+    env.reset()
+    flags = [env.step(np.zeros(12))[2:] for _ in range(5)]
+    assert not any(absorbing for absorbing, _ in flags) and flags[-1][1]["timeout"]
+    lying = env.robot.default_qpos.copy()
+    lying[2] = 0.05  # the base box (half height 0.057) in the floor
+    from mushroom_loco.environments import InitialState
+
+    env.reset(InitialState(lying, np.zeros(env.model.nv)))
+    assert env.step(np.zeros(12))[2]
+
+
+def test_randomized_parameters_lie_in_their_ranges_and_differ_between_worlds():
+    batched = BatchedLocoEnv("UnitreeGo2.trot", 4, seed=0, pushes=False)
+    batched.reset()
+    (randomizer,) = [h for h in batched.core.hooks if type(h).__name__ == "ModelRandomizer"]
+    values, r = randomizer.values, APEX_RANDOMIZATION
+    for name in ("added_base_mass", "friction", "motor_offset", "motor_strength"):
+        low, high = getattr(r, name)
+        assert np.all((values[name] >= low) & (values[name] <= high)), name
+        assert len(np.unique(values[name])) > 1, name
+    for axis, (low, high) in enumerate(r.base_com):
+        assert np.all((values["base_com"][:, axis] >= low) & (values["base_com"][:, axis] <= high))
+    base = batched.core.model.body("base").id
+    nominal = LocoEnv.make("UnitreeGo2.trot", **QUIET).model.body_mass[base]
+    masses = [m.body_mass[base] for m in batched.core.models]
+    np.testing.assert_allclose(masses, nominal + values["added_base_mass"])
+    np.testing.assert_array_equal(batched.env.control.motor_offsets, values["motor_offset"])
+
+
+def test_a_push_changes_the_base_velocity_by_the_drawn_amount():
+    push = VelocityPush(interval=0.1, max_xy=1.0, max_yaw=0.5)
+    batched = BatchedLocoEnv("UnitreeGo2.velocity", 2, seed=0, randomization=None, pushes=push)
+    batched.reset()
+    before = batched.qvel.copy()
+    push.on_interval(batched.core, np.array([1]))
+    delta = batched.qvel - before
+    np.testing.assert_allclose(delta[1, [0, 1, 5]], push.last_push[1])
+    np.testing.assert_array_equal(delta[0], 0.0)
+    assert np.abs(push.last_push[1, :2]).max() <= 1.0 and abs(push.last_push[1, 2]) <= 0.5
+
+
+def test_stock_mushroom_core_runs_and_batched_world_i_equals_single_env_seed_plus_i():
+    class Zero(Agent):
+        def __init__(self, info):
+            super().__init__(info, None)
+
+        def draw_action(self, state):
+            return np.zeros(12)
+
+        def episode_start(self):
+            pass
+
+        def fit(self, dataset, **info):
+            self.n = len(dataset)
+
+    env = LocoEnv.make("UnitreeGo2.multi", seed=0)
+    agent = Zero(env.info)
+    Core(agent, env).learn(n_steps=60, n_steps_per_fit=60, quiet=True)
+    assert agent.n == 60
+    n, seed, steps = 3, 7, 40
+    actions = np.random.default_rng(0).uniform(-1, 1, (steps, n, 12))
+    batched = BatchedLocoEnv("UnitreeGo2.trot", n, seed=seed, pushes=VelocityPush(interval=0.2))
+    first = batched.reset()
+    sequences = [[first[i]] for i in range(n)]
+    for t in range(steps):
+        o, _, absorbing, _ = batched.step(actions[t])
+        fresh = batched.reset(mask=absorbing) if absorbing.any() else None
+        for i in range(n):
+            sequences[i].append(o[i])
+            if absorbing[i]:
+                sequences[i].append(fresh[i])
+    assert sum(len(seq) for seq in sequences) > n * (steps + 1)  # worlds fell and were reset on their own
+    for i in range(n):  # randomization, pushes and RSI on: each world draws from its own generator
+        single = LocoEnv.make("UnitreeGo2.trot", seed=seed + i, pushes=VelocityPush(interval=0.2))
+        expected = [single.reset()]
+        for t in range(steps):
+            o, _, absorbing, _ = single.step(actions[t, i])
+            expected.append(o)
+            if absorbing:
+                expected.append(single.reset())
+        np.testing.assert_array_equal(np.array(sequences[i]), np.array(expected))
