@@ -327,18 +327,19 @@ class LocoWorlds:
             sums[ids] = 0.0
 
     def _geoms_of(self, bodies: tuple[str, ...]) -> np.ndarray:
-        ids = {self.model.body(name).id for name in bodies}
-        return np.array([g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] in ids])
+        """Boolean mask over geoms: those attached to ``bodies``."""
+        ids = [self.model.body(name).id for name in bodies]
+        return np.isin(self.model.geom_bodyid, ids)
 
     def _floor_contacts(self) -> np.ndarray:
         """(N,) whether a geom of the fall bodies touches the floor."""
         out = np.zeros(self.n_worlds, dtype=bool)
+        floor, fall = self._floor, self._fall_geoms
         for i, data in enumerate(self.datas):
             n = data.ncon
             if n:
                 g1, g2 = data.contact.geom1[:n], data.contact.geom2[:n]
-                other = np.where(g1 == self._floor, g2, np.where(g2 == self._floor, g1, -1))
-                out[i] = np.isin(other, self._fall_geoms).any()
+                out[i] = bool((fall[g2] & (g1 == floor)).any() or (fall[g1] & (g2 == floor)).any())
         return out
 
     def _torques(self) -> np.ndarray:

@@ -83,7 +83,7 @@ def base_rpy(view: StateView) -> np.ndarray:
 
 @observation_term("projected_gravity", lambda s: 3)
 def projected_gravity(view: StateView) -> np.ndarray:
-    return view.to_base(np.broadcast_to([0.0, 0.0, -1.0], (view.n, 3)))
+    return -view.base_rotation[:, 2, :]  # Rᵀ·(0, 0, −1): minus the world z row of the base rotation
 
 
 @observation_term("joint_pos", lambda s: s.n_joints)

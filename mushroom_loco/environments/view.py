@@ -200,12 +200,15 @@ class StateView:
         datas = self.require("contacts (a live env or a dataset with 'contacts')", self.datas)
 
         def compute() -> np.ndarray:
-            feet = np.array([self.model.geom(name).id for name in self.robot.foot_geoms])
-            out = np.zeros((len(datas), len(feet)), dtype=bool)
+            foot_of_geom = np.full(self.model.ngeom, -1)  # geom id -> foot index (or -1)
+            for k, name in enumerate(self.robot.foot_geoms):
+                foot_of_geom[self.model.geom(name).id] = k
+            out = np.zeros((len(datas), len(self.robot.foot_geoms)), dtype=bool)
             for i, data in enumerate(datas):
                 n = data.ncon
                 if n:
-                    out[i] = np.isin(feet, data.contact.geom1[:n]) | np.isin(feet, data.contact.geom2[:n])
+                    hits = foot_of_geom[np.concatenate((data.contact.geom1[:n], data.contact.geom2[:n]))]
+                    out[i, hits[hits >= 0]] = True
             return out
 
         return self.cached("foot_contacts", compute)
