@@ -1,6 +1,7 @@
 """Command line: generate expert demonstrations and write one validated dataset.
 
 python -m mushroom_loco.expert_generation --robot a1 --backend pybullet --out data/a1_8dir.npz
+python -m mushroom_loco.expert_generation --robot go2 --gait pace --workers 2 --out data/go2_pace.npz
 """
 
 from __future__ import annotations
@@ -62,7 +63,13 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, GenerationCo
         "--yaw-augmentation", type=float, nargs="*", default=(), help="extra yaw copies (degrees)"
     )
     parser.add_argument("--random-start-yaw", action="store_true")
+    parser.add_argument(
+        "--physics-dt", type=float, default=None, help="s (default: the robot's expert settings)"
+    )
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--workers", type=int, default=1, help="processes for the trajectories (same dataset for any)"
+    )
     parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
     config = GenerationConfig(
@@ -80,7 +87,9 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, GenerationCo
         env_rate=args.env_rate or None,
         yaw_augmentation=tuple(np.deg2rad(args.yaw_augmentation)),
         random_start_yaw=args.random_start_yaw,
+        physics_dt=args.physics_dt,
         seed=args.seed,
+        n_workers=args.workers,
     )
     return args, config
 
@@ -88,7 +97,7 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, GenerationCo
 def main(argv: list[str] | None = None) -> int:
     try:
         args, config = parse_args(argv)
-        dataset, stats = generate(config, quiet=False)
+        dataset, stats = generate(config, quiet=args.quiet)
     except (ValueError, UnknownNameError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

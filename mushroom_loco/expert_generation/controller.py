@@ -7,13 +7,15 @@ It reads a ``RobotState`` and a body-frame command (vx, vy, ω_z) and returns jo
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from mushroom_loco.expert_generation.body_model import rigid_body_model
+from mushroom_loco.expert_generation.convex_mpc import REFERENCE_STATE_WEIGHTS
 from mushroom_loco.expert_generation.gaits import Gait, GaitScheduler
 from mushroom_loco.expert_generation.leg_kinematics import inverse_kinematics
+from mushroom_loco.expert_generation.robot_settings import get_expert_settings
 from mushroom_loco.expert_generation.stance_forces import STANCE_SOLVERS, make_stance_solver
 from mushroom_loco.expert_generation.state import RobotState
 from mushroom_loco.expert_generation.swing import SwingConfig, raibert_foothold, swing_point
@@ -23,11 +25,14 @@ from mushroom_loco.rotations import quat_to_matrix, quat_to_rpy, rotation_matrix
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    """stance_solver: "mpc" (horizon convex MPC) or "qp" (single-step force QP, the thesis's
-    expert); mpc_dt, horizon: MPC step and length (0.025 s × 10); body_height: base height the
-    stance legs hold (None: the spec's standing height); swing_kp, swing_kd: joint PD of swing legs
-    (N·m/rad, N·m·s/rad); friction: μ of the friction pyramid."""
+    """swing: foothold and swing-trajectory settings; stance_solver: "mpc" (horizon convex MPC)
+    or "qp" (single-step force QP, the thesis's expert); mpc_dt, horizon: MPC step and length
+    (0.025 s × 10); body_height: base height the stance legs hold (None: the spec's standing
+    height); swing_kp, swing_kd: joint PD of swing legs (N·m/rad, N·m·s/rad); friction: μ of the
+    friction pyramid; mpc_state_weights: the MPC's state weights (``ConvexMPCConfig``).
+    ``ControllerConfig.for_robot`` reads them from the spec and ``robot_settings``."""
 
+    swing: SwingConfig
     stance_solver: str = "mpc"
     mpc_dt: float = 0.025
     horizon: int = 10
@@ -35,28 +40,46 @@ class ControllerConfig:
     swing_kp: float = 100.0
     swing_kd: float = 2.0
     friction: float = 0.45
-    swing: SwingConfig = field(default_factory=SwingConfig)
+    mpc_state_weights: tuple[float, ...] = REFERENCE_STATE_WEIGHTS
 
     def __post_init__(self) -> None:
         STANCE_SOLVERS.get(self.stance_solver)  # an unknown name fails here, listing the valid ones
+
+    @classmethod
+    def for_robot(cls, robot: RobotSpec, stance_solver: str = "mpc") -> ControllerConfig:
+        """The settings of ``robot``: foot radius from its spec, tuning from ``EXPERT_SETTINGS``."""
+        if robot.legs is None:
+            raise ValueError(f"robot {robot.name!r} has no quadruped leg geometry; the MPC expert needs one")
+        settings = get_expert_settings(robot.name)
+        return cls(
+            swing=SwingConfig(robot.legs.foot_radius, settings.step_height, settings.raibert_gain),
+            stance_solver=stance_solver,
+            body_height=settings.body_height,
+            swing_kp=settings.swing_kp,
+            swing_kd=settings.swing_kd,
+            friction=settings.friction,
+            mpc_state_weights=settings.mpc_state_weights,
+        )
 
 
 class LocomotionController:
     """Gait + swing + stance control for a quadruped described by ``robot`` (needs ``robot.legs``)."""
 
-    def __init__(self, robot: RobotSpec, gait: Gait, config: ControllerConfig = ControllerConfig()) -> None:
+    def __init__(self, robot: RobotSpec, gait: Gait, config: ControllerConfig | None = None) -> None:
         if robot.legs is None or len(robot.feet) != 4:
             raise ValueError(f"robot {robot.name!r} has no quadruped leg geometry; the MPC expert needs one")
         self.robot = robot
-        self.config = config
+        self.config = ControllerConfig.for_robot(robot) if config is None else config
         self.scheduler = GaitScheduler(gait)
         mass, inertia, self._com_offset = rigid_body_model(robot)
-        self.stance = make_stance_solver(config.stance_solver, mass, inertia, config)
-        self.body_height = config.body_height or robot.default_base_height
-        # footholds go under the thigh joint (abduction offset included), where the stand pose has its feet
-        self._hips = np.asarray(robot.legs.hip_offsets) + np.array(
+        self.stance = make_stance_solver(self.config.stance_solver, mass, inertia, self.config)
+        self.body_height = self.config.body_height or robot.default_base_height
+        # footholds go under the thigh joint (abduction offset included), where the stand pose has
+        # its feet, pulled towards the body's midline by the gait's foothold width
+        self._foothold_origins = np.asarray(robot.legs.hip_offsets) + np.array(
             [[0.0, y, 0.0] for y in robot.legs.abduction_offsets]
         )
+        self._foothold_origins[:, 1] *= gait.foothold_width
         self._forces = np.zeros((4, 3))
         self._next_solve = 0.0
         self._liftoff = np.zeros((4, 3))
@@ -100,7 +123,7 @@ class LocomotionController:
             if in_stance[leg]:
                 torques[joints] = -state.foot_jacobians[leg][:, joints].T @ self._forces[leg]
                 continue
-            hip_world = state.base_position + rot @ self._hips[leg]
+            hip_world = state.base_position + rot @ self._foothold_origins[leg]
             remaining = (1.0 - progress[leg]) * gait.swing_duration
             target = raibert_foothold(
                 hip_world,

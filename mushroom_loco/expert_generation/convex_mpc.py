@@ -30,10 +30,12 @@ from mushroom_loco.expert_generation.stance_qp import (
 )
 from mushroom_loco.rotations import rotation_matrix_z
 
+# rpy, position, angular velocity, linear velocity (motion_imitation's reference numbers)
+REFERENCE_STATE_WEIGHTS = (5.0, 5.0, 0.2, 0.0, 0.0, 10.0, 0.0, 0.0, 1.0, 1.0, 1.0, 0.0)
+
 
 def _default_mpc_weights() -> np.ndarray:
-    # rpy, position, angular velocity, linear velocity (motion_imitation's reference numbers)
-    return np.array([5.0, 5.0, 0.2, 0.0, 0.0, 10.0, 0.0, 0.0, 1.0, 1.0, 1.0, 0.0])
+    return np.array(REFERENCE_STATE_WEIGHTS)
 
 
 @dataclass

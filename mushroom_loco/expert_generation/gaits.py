@@ -22,13 +22,19 @@ class UnknownGaitError(UnknownNameError):
 
 @dataclass(frozen=True)
 class Gait:
+    """stance_duration (s), duty_factor, phase_offsets per leg (FR, FL, RR, RL); foothold_width:
+    footholds land at this fraction of the thigh joints' lateral offset (1: under the hips)."""
+
     stance_duration: float
     duty_factor: float
     phase_offsets: tuple[float, float, float, float]
+    foothold_width: float = 1.0
 
     def __post_init__(self) -> None:
         if self.stance_duration <= 0 or not 0 < self.duty_factor < 1:
             raise ValueError(f"need stance_duration > 0 and 0 < duty_factor < 1, got {self}")
+        if not 0 <= self.foothold_width <= 1:
+            raise ValueError(f"foothold_width must be in [0, 1], got {self.foothold_width}")
 
     @property
     def period(self) -> float:
@@ -45,7 +51,11 @@ GAITS: Registry[Gait] = Registry("gait", error=UnknownGaitError)
 # each cycle starting with the initial state). In our stance-first convention FR and RL start at
 # 83 % of stance, i.e. φ = 0.5: the diagonal pairs are half a cycle apart.
 GAITS.register("trot", Gait(0.3, 0.6, (0.5, 0.0, 0.0, 0.5)))
-GAITS.register("pace", Gait(0.3, 0.6, (0.0, 0.5, 0.0, 0.5)))
+# Pace: a lateral pair stands alone, so the CoM is ~0.14 m beside its support line and holding
+# the roll would need |f_y| / f_z ≈ 0.14 / 0.3 > μ. With the trot's timing and hip-wide footholds
+# both the A1 and the Go2 roll over within the first swing (measured); with 0.15 s stances and
+# footholds at 30 % of the hip width (support line near the CoM) both pace at 0.5 m/s.
+GAITS.register("pace", Gait(0.15, 0.6, (0.0, 0.5, 0.0, 0.5), foothold_width=0.3))
 GAITS.register("pronk", Gait(0.25, 0.6, (0.0, 0.0, 0.0, 0.0)))
 GAITS.register("bound", Gait(0.25, 0.6, (0.0, 0.0, 0.5, 0.5)))
 GAITS.register("walk", Gait(0.45, 0.75, (0.0, 0.5, 0.75, 0.25)))

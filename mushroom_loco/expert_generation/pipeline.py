@@ -5,11 +5,19 @@ yaw if asked, and return one validated ``TrajectoryDataset`` whose metadata reco
 Noise (thesis: "we add some noise to the actions to make the states more diverse"): zero-mean
 Gaussian joint-torque noise, N(0, (noise_std · torque_limit)²) per joint and physics step, drawn
 from ``default_rng([seed, noise_seed])``; noise seed 0 is noise-free.
+
+Trajectories are independent: their randomness derives from ``seed`` and the trajectory's
+(direction, noise seed) only and the start yaws are drawn up front, so ``n_workers`` processes
+give the same bytes as one.
 """
 
 from __future__ import annotations
 
+import multiprocessing
+import os
 import time
+from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -21,6 +29,7 @@ from mushroom_loco.expert_generation.backends.registry import make_backend
 from mushroom_loco.expert_generation.controller import ControllerConfig, LocomotionController
 from mushroom_loco.expert_generation.gaits import get_gait
 from mushroom_loco.expert_generation.pid_overlay import PIDGains, PIDVelocityOverlay, ellipse_limit
+from mushroom_loco.expert_generation.robot_settings import get_expert_settings
 from mushroom_loco.expert_generation.speed_ellipse import THESIS_SPEED_FRACTION
 from mushroom_loco.robots import get_robot
 from mushroom_loco.rotations import quat_to_rpy
@@ -41,7 +50,9 @@ class GenerationConfig:
     (seed 0 noise-free) and noise_std (fraction of the torque limit); samples_per_trajectory at
     record_rate (Hz); env_rate: resample to this rate (None keeps the record rate);
     yaw_augmentation: extra copies rotated by these angles (rad); random_start_yaw: each
-    trajectory starts at a yaw drawn uniformly in (−π, π]; physics_dt (s); seed.
+    trajectory starts at a yaw drawn uniformly in (−π, π]; physics_dt (s, None: the robot's
+    ``EXPERT_SETTINGS`` entry; the chosen value is stored); seed; n_workers: processes the
+    trajectories run in (1: in this process; any number gives the same dataset).
     """
 
     robot: str = "a1"
@@ -58,12 +69,17 @@ class GenerationConfig:
     env_rate: float | None = 100.0
     yaw_augmentation: tuple[float, ...] = ()
     random_start_yaw: bool = False
-    physics_dt: float = 0.001
+    physics_dt: float | None = None
     seed: int = 0
+    n_workers: int = 1
 
     def __post_init__(self) -> None:
         get_robot(self.robot)
         get_gait(self.gait)
+        if self.physics_dt is None:
+            object.__setattr__(self, "physics_dt", get_expert_settings(self.robot).physics_dt)
+        if self.n_workers < 1:
+            raise ValueError(f"n_workers must be >= 1, got {self.n_workers}")
         if self.samples_per_trajectory < 4 or self.n_noise_seeds < 1 or not self.directions:
             raise ValueError(
                 "need samples_per_trajectory >= 4, n_noise_seeds >= 1 and at least one direction"
@@ -109,7 +125,7 @@ def run_trajectory(
     speed = trajectory_speed(config, direction, start_yaw)
     backend = make_backend(config.backend, robot, config.physics_dt)
     controller = LocomotionController(
-        robot, get_gait(config.gait), ControllerConfig(stance_solver=config.stance_solver)
+        robot, get_gait(config.gait), ControllerConfig.for_robot(robot, config.stance_solver)
     )
     rng = np.random.default_rng([config.seed, noise_seed])
     limits = np.asarray(robot.torque_limits)
@@ -168,16 +184,53 @@ def run_trajectory(
     )
 
 
+def _run_job(job: tuple[GenerationConfig, float, int, float]) -> TrajectoryRecord:
+    return run_trajectory(*job)
+
+
+# OpenBLAS/OpenMP pools of one thread in the workers: the MPC's ~120 × 120 products gain nothing
+# from threads, and K workers × N threads on N cores spin against each other (measured on a busy
+# 2-core machine: four 5 s Go2 trajectories in one process took 7.7 s with one thread, 25.8 s with two).
+_WORKER_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
+@contextmanager
+def _worker_environment():
+    """``_WORKER_ENV`` (where the caller has not set those variables) while workers are spawned:
+    a spawned process reads them before it loads numpy; the caller's environment is restored."""
+    added = {key: value for key, value in _WORKER_ENV.items() if key not in os.environ}
+    os.environ.update(added)
+    try:
+        yield
+    finally:
+        for key in added:
+            del os.environ[key]
+
+
+def _run_all(jobs: list[tuple[GenerationConfig, float, int, float]], n_workers: int, quiet: bool):
+    """Records of ``jobs`` in their order, here or in ``n_workers`` spawned processes (spawn, not
+    fork: the parent may hold MuJoCo/PyBullet/OpenBLAS state that a fork copies mid-use)."""
+    progress = dict(total=len(jobs), disable=quiet, desc="expert trajectories")
+    if n_workers == 1 or len(jobs) == 1:
+        return [_run_job(job) for job in tqdm(jobs, **progress)]
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(min(n_workers, len(jobs)), mp_context=context) as pool:
+        with _worker_environment():  # the pool starts its processes as the jobs are submitted
+            results = pool.map(_run_job, jobs)
+        return list(tqdm(results, **progress))
+
+
 def generate(config: GenerationConfig, quiet: bool = False) -> tuple[TrajectoryDataset, dict]:
     """The dataset of every (direction, noise seed) trajectory, and run statistics."""
     robot = get_robot(config.robot)
     yaw_rng = np.random.default_rng([config.seed, 7919])
-    jobs = [(d, k) for d in config.directions for k in range(config.n_noise_seeds)]
-    records, stats = [], {"trajectories": []}
-    for direction, noise_seed in tqdm(jobs, disable=quiet, desc="expert trajectories"):
-        start_yaw = float(yaw_rng.uniform(-np.pi, np.pi)) if config.random_start_yaw else 0.0
-        record = run_trajectory(config, direction, noise_seed, start_yaw)
-        records.append(record)
+    pairs = [(d, k) for d in config.directions for k in range(config.n_noise_seeds)]
+    # drawn here, in job order, so that the workers' split does not change them
+    start_yaws = [float(yaw_rng.uniform(-np.pi, np.pi)) if config.random_start_yaw else 0.0 for _ in pairs]
+    jobs = [(config, d, k, yaw) for (d, k), yaw in zip(pairs, start_yaws)]
+    records = _run_all(jobs, config.n_workers, quiet)
+    stats = {"trajectories": []}
+    for (_, direction, noise_seed, start_yaw), record in zip(jobs, records):
         stats["trajectories"].append(
             {
                 "direction": direction,
@@ -198,10 +251,13 @@ def generate(config: GenerationConfig, quiet: bool = False) -> tuple[TrajectoryD
         "source": f"mushroom_loco MPC expert ({config.backend})",
         "goal_names": list(DirectionSpeedGoal.names),
         "generator": {
-            **asdict(config),
+            # n_workers is left out: it does not change the data, and the file must not either
+            **{key: value for key, value in asdict(config).items() if key != "n_workers"},
             "directions": list(config.directions),
             "yaw_augmentation": list(config.yaw_augmentation),
-            "start_yaws": [t["start_yaw"] for t in stats["trajectories"]],
+            "start_yaws": start_yaws,
+            "gait_timing": asdict(get_gait(config.gait)),
+            "expert_settings": asdict(get_expert_settings(config.robot)),
             "actions": "applied torques / torque limit (env torque-action convention)",
             "noise": "zero-mean Gaussian torque noise, std = noise_std * torque limit; seed 0 none",
         },

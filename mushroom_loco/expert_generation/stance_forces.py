@@ -35,8 +35,11 @@ class MPCStance(StanceForces):
 
     solves_every_step = False
 
-    def __init__(self, params: RobotParams, horizon: int, dt: float) -> None:
-        self.solver = ConvexMPC(params, ConvexMPCConfig(horizon=horizon, dt=dt, on_failure="fallback"))
+    def __init__(self, params: RobotParams, horizon: int, dt: float, state_weights: np.ndarray) -> None:
+        self.solver = ConvexMPC(
+            params,
+            ConvexMPCConfig(horizon=horizon, dt=dt, state_weights=state_weights, on_failure="fallback"),
+        )
 
     def forces(
         self,
@@ -79,12 +82,17 @@ class SingleStepStance(StanceForces):
 
 def make_stance_solver(kind: str, mass: float, inertia: np.ndarray, config) -> MPCStance | SingleStepStance:
     """The stance solver ``kind`` (``STANCE_SOLVERS``) for a body of ``mass`` and ``inertia``;
-    ``config`` is the controller's (friction, MPC horizon and step)."""
+    ``config`` is the controller's (friction, MPC horizon, step and state weights)."""
     params = RobotParams(mass=mass, body_inertia=inertia, friction=config.friction)
     return STANCE_SOLVERS.get(kind)(params, config)
 
 
 # name -> builder(params, controller config)
 STANCE_SOLVERS: Registry[Callable[..., StanceForces]] = Registry("stance solver")
-STANCE_SOLVERS.register("mpc", lambda params, config: MPCStance(params, config.horizon, config.mpc_dt))
+STANCE_SOLVERS.register(
+    "mpc",
+    lambda params, config: MPCStance(
+        params, config.horizon, config.mpc_dt, np.asarray(config.mpc_state_weights)
+    ),
+)
 STANCE_SOLVERS.register("qp", lambda params, config: SingleStepStance(params))

@@ -12,11 +12,11 @@ import numpy as np
 @dataclass(frozen=True)
 class SwingConfig:
     """step_height: apex of the swing above the ground (m); raibert_gain k (s); foot_radius: the
-    foot-sphere centre sits this high when touching flat ground."""
+    foot-sphere centre sits this high when touching flat ground (m, the spec's ``legs.foot_radius``)."""
 
+    foot_radius: float
     step_height: float = 0.08
     raibert_gain: float = 0.03
-    foot_radius: float = 0.02
 
 
 def raibert_foothold(
