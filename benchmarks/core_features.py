@@ -3,7 +3,9 @@
 - per-world models (``ModelRandomizer``: one ``MjModel`` copy per world) vs one shared model,
   32 worlds on 2 threads;
 - a per-substep control law in Python (``UnitreeA1.*.pd``: PD computed before every substep)
-  vs MuJoCo's position actuators (``.position``), one env and 32 worlds;
+  vs MuJoCo's position actuators (``.position``), one env and 32 worlds; the same PD law folded
+  into MuJoCo affine actuators (``law="actuator"``); the Go2 trot task with the Python law against
+  its actuator form;
 - forward-kinematics observation terms (``feet_pos_heading``) and contact forces
   (``foot_forces``) added to the policy observation, one env.
 
@@ -93,6 +95,16 @@ def main() -> None:
         "substep_pd_law_N32": (
             lambda: batched_steps_per_s("UnitreeA1.straight.pd", 32, big),
             lambda: batched_steps_per_s("UnitreeA1.straight.position", 32, big),
+        ),
+        "pd_law_as_actuators_N32": (
+            lambda: batched_steps_per_s("UnitreeA1.straight.pd_actuator", 32, big),
+            lambda: batched_steps_per_s("UnitreeA1.straight.position", 32, big),
+        ),
+        "go2_trot_python_law_N32": (
+            lambda: batched_steps_per_s("UnitreeGo2.trot", 32, big, randomization=None, pushes=False),
+            lambda: batched_steps_per_s(
+                "UnitreeGo2.trot", 32, big, randomization=None, pushes=False, pd_law="actuator"
+            ),
         ),
         "fk_feet_term_1_env": (
             lambda: single_steps_per_s("UnitreeA1.straight.position", steps, observation_parts=fk),

@@ -3,7 +3,10 @@ with N = 1, 8, 32, 64 worlds, (c) the physics floor: the same model and substeps
 ``mujoco.rollout`` alone (no Python per step) on 1 and 2 threads. Every loop runs a PPO policy
 of the training size ([512, 256], mushroom-rl's GaussianTorchPolicy) except the floor, and no fit.
 
-    python benchmarks/rollout.py [--steps 12800] [--rounds 3] [--json out.json] [--smoke]
+    python benchmarks/rollout.py [--steps 12800] [--rounds 3] [--json out.json] [--smoke] [--go2]
+
+``--go2`` measures ``UnitreeGo2.trot`` instead (Core and VectorCore, randomization and pushes on and
+off; no floor: its PD law runs in Python per substep).
 """
 
 from __future__ import annotations
@@ -27,27 +30,36 @@ from mushroom_loco.environments.vector import BatchedLocoEnv
 ENV = "UnitreeA1.straight.position"
 
 
+def stand_action(env: LocoEnv) -> np.ndarray:
+    """The action that holds the default pose: PD position targets, or zero for q0-centred PD laws."""
+    if hasattr(env.control, "action_for_pose"):
+        return env.control.action_for_pose(env.robot.default_pose)
+    return np.zeros(env.robot.n_joints)
+
+
 def policy_agent(env: LocoEnv):
     """A training-size PPO policy whose mean is the stand pose (std 0.05), so every loop simulates
     a robot standing with small noise, like the floor's controls: physics cost depends on contacts."""
     agent = build_policy_optimizer(env.info, PolicyOptimizerConfig(kind="ppo", std_0=0.05))
-    stand = env.control.action_for_pose(env.robot.default_pose)
+    stand = stand_action(env)
     with torch.no_grad():
         agent.policy._mu.model.network.net[-1].bias.copy_(torch.as_tensor(stand))
     agent.fit = lambda dataset, **kwargs: None  # collection speed only
     return agent
 
 
-def core_steps_per_s(n_steps: int) -> float:
-    env = LocoEnv.make(ENV, seed=0)
+def core_steps_per_s(n_steps: int, env_name: str = ENV, **env_kwargs) -> float:
+    env = LocoEnv.make(env_name, seed=0, **env_kwargs)
     core = Core(policy_agent(env), env)
     t0 = time.perf_counter()
     core.learn(n_steps=n_steps, n_steps_per_fit=n_steps, quiet=True)
     return n_steps / (time.perf_counter() - t0)
 
 
-def vector_steps_per_s(n_envs: int, n_steps: int, n_threads: int = 2) -> float:
-    env = BatchedLocoEnv(ENV, n_envs, seed=0, n_threads=n_threads)
+def vector_steps_per_s(
+    n_envs: int, n_steps: int, n_threads: int = 2, env_name: str = ENV, **env_kwargs
+) -> float:
+    env = BatchedLocoEnv(env_name, n_envs, seed=0, n_threads=n_threads, **env_kwargs)
     core = VectorCore(policy_agent(env.env), env)
     n_steps = max(n_steps, 50 * n_envs)
     t0 = time.perf_counter()
@@ -85,10 +97,13 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3, help="interleaved repeats; medians are printed")
     parser.add_argument("--json", type=str, default=None)
     parser.add_argument("--smoke", action="store_true", help="tiny run for CI")
+    parser.add_argument("--go2", action="store_true", help="UnitreeGo2.trot with DR and pushes on and off")
     args = parser.parse_args()
     torch.set_num_threads(1)  # the physics threads get the cores
     steps = 640 if args.smoke else args.steps
     rounds = 1 if args.smoke else args.rounds
+    if args.go2:
+        return go2_main(steps, rounds, args.json)
     measurements = {
         "core_1_env": lambda: core_steps_per_s(steps // 4),
         **{f"vector_core_N{n}": (lambda n=n: vector_steps_per_s(n, steps)) for n in (1, 8, 32, 64)},
@@ -108,6 +123,37 @@ def main() -> None:
         with open(args.json, "w") as f:
             json.dump(
                 {"machine": platform.platform(), "env": ENV, "steps_per_s": rows, "samples": samples},
+                f,
+                indent=2,
+            )
+
+
+def go2_main(steps: int, rounds: int, json_path: str | None) -> None:
+    go2, quiet = "UnitreeGo2.trot", {"randomization": None, "pushes": False}
+    measurements = {
+        "core_1_env (DR+push)": lambda: core_steps_per_s(steps // 4, go2),
+        "core_1_env (plain)": lambda: core_steps_per_s(steps // 4, go2, **quiet),
+        **{
+            f"vector_core_N{n} (DR+push)": (lambda n=n: vector_steps_per_s(n, steps, env_name=go2))
+            for n in (8, 32)
+        },
+        **{
+            f"vector_core_N{n} (plain)": (lambda n=n: vector_steps_per_s(n, steps, env_name=go2, **quiet))
+            for n in (8, 32)
+        },
+    }
+    samples: dict[str, list[float]] = {name: [] for name in measurements}
+    for _ in range(rounds):
+        for name, measure in measurements.items():
+            samples[name].append(measure())
+    rows = {name: float(np.median(values)) for name, values in samples.items()}
+    print(f"{'loop':<28}{'steps/s':>10}")
+    for name, value in rows.items():
+        print(f"{name:<28}{value:>10.0f}")
+    if json_path:
+        with open(json_path, "w") as f:
+            json.dump(
+                {"machine": platform.platform(), "env": go2, "steps_per_s": rows, "samples": samples},
                 f,
                 indent=2,
             )

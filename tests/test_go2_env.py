@@ -73,6 +73,32 @@ def test_pd_and_prior_torque_equal_the_formula_at_every_substep():
         np.testing.assert_allclose(tau[0], expected, rtol=1e-12)
 
 
+def test_the_actuator_pd_law_applies_the_same_torques_as_the_python_law():
+    """PD + prior folded into MuJoCo affine actuators (per-world bias parameters under randomization)
+    integrates the same trajectories as the law computed in Python before every substep, with the
+    Euler integrator (implicitfast would treat the damping term implicitly)."""
+    import mujoco
+
+    runs = []
+    for law in ("python", "actuator"):
+        batched = BatchedLocoEnv("UnitreeGo2.trot", 3, seed=4, pushes=False, pd_law=law)
+        for model in batched.core.models:
+            model.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
+        batched.core.progress.action_prior_weight = 0.7
+        batched.reset()
+        actions = np.random.default_rng(0).uniform(-1, 1, (8, 3, 12))
+        qpos = []
+        for t, action in enumerate(actions):
+            if t == 4:
+                batched.core.progress.action_prior_weight = 0.3  # the schedule moves: B changes
+            batched.step(action)
+            qpos.append(batched.qpos.copy())
+        runs.append(np.array(qpos))
+        forces = [data.actuator_force.copy() for data in batched.core.datas]
+    np.testing.assert_allclose(runs[1], runs[0], atol=1e-9)
+    assert np.ptp(np.array(forces)) > 1.0  # nontrivial torques
+
+
 @pytest.mark.parametrize("task", REFERENCE_TASKS)
 def test_kinematic_replay_scores_the_imitation_terms_at_their_maximum(task):
     env = LocoEnv.make(f"UnitreeGo2.{task}", seed=0, **QUIET)

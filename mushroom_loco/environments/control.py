@@ -12,6 +12,8 @@ computes torques in Python before every physics substep from the state of that s
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import mujoco
 import numpy as np
 
@@ -27,6 +29,9 @@ class ControlMode:
 
     def bind(self, n_worlds: int) -> None:
         """Allocate per-world state (e.g. gains a randomizer can change)."""
+
+    def update_models(self, models: list[mujoco.MjModel], ids) -> None:
+        """Write per-world actuator parameters into the worlds' models before physics (default: none)."""
 
     def configure(self, spec: mujoco.MjSpec, robot: RobotSpec) -> None:
         by_joint = {act.target: act for act in spec.actuators}
@@ -106,16 +111,30 @@ class PDControl(ControlMode):
     motor offsets δ and strengths m are per-world (N, n_joints) arrays that randomization sets
     (as the APEX authors' code: offsets inside the P term, strength on the total).
 
+    The law is affine in (q, q̇) within a control step, τ = A − B·q − C·q̇. ``law="python"``
+    (default) computes it in Python before every substep from that substep's state, explicitly, as
+    the APEX authors' simulator does. ``law="actuator"`` lets MuJoCo apply it: A goes into ``ctrl``
+    of general affine actuators (gain 1, bias (0, −B, −C), force range ±τ_max), B and C into each
+    world's model when they change — the same trajectories to 1e-15 with the Euler integrator, but
+    under ``implicitfast`` MuJoCo integrates the −C·q̇ term implicitly (more stable, not the same
+    numbers: ~1e-2 rad after one Go2 step); several times faster.
+
     Args:
         robot (RobotSpec): gains, torque limits, default pose q0;
         action_scale (float, 0.25): s, rad per unit action;
-        default_pose (tuple, None): q0 if not the spec's standing pose.
+        default_pose (tuple, None): q0 if not the spec's standing pose;
+        law (str, "python"): "python" or "actuator", see above.
     """
 
     name = "pd"
-    per_substep = True
 
-    def __init__(self, robot: RobotSpec, action_scale: float = 0.25, default_pose=None) -> None:
+    def __init__(
+        self, robot: RobotSpec, action_scale: float = 0.25, default_pose=None, law: str = "python"
+    ) -> None:
+        if law not in ("actuator", "python"):
+            raise ValueError(f"PDControl law must be 'actuator' or 'python', got {law!r}")
+        self.law = law
+        self.per_substep = law == "python"
         self._robot = robot
         self.action_scale = action_scale
         pose = robot.default_pose if default_pose is None else default_pose
@@ -132,12 +151,39 @@ class PDControl(ControlMode):
         self.motor_offsets = np.zeros_like(self.kp)
         self.motor_strengths = np.ones_like(self.kp)
         self._a, self._b, self._c = np.zeros_like(self.kp), np.zeros_like(self.kp), np.zeros_like(self.kp)
+        self._written = np.full((n_worlds, 2, self.kp.shape[1]), np.nan)  # (B, C) in each world's model
 
     def _set_actuator(self, actuator: mujoco.MjsActuator, robot: RobotSpec, i: int) -> None:
-        TorqueControl._set_actuator(self, actuator, robot, i)
+        if self.law == "python":
+            TorqueControl._set_actuator(self, actuator, robot, i)
+            return
+        actuator.gaintype = mujoco.mjtGain.mjGAIN_FIXED
+        actuator.gainprm[0] = 1.0
+        actuator.biastype = mujoco.mjtBias.mjBIAS_AFFINE
+        actuator.biasprm[:3] = [0.0, -robot.kp[i], -robot.kd[i]]
+        actuator.ctrllimited = False
+        limit = robot.torque_limits[i]
+        actuator.forcerange = [-limit, limit]
+        actuator.forcelimited = True
 
     def ctrl(self, action: np.ndarray) -> np.ndarray:
-        raise TypeError("PDControl computes torques per substep; the core calls substep_torques")
+        """A of every world (the actuator path's ``data.ctrl``)."""
+        self.begin_step(action, slice(None))
+        return self._a
+
+    def update_models(self, models: list[mujoco.MjModel], ids) -> None:
+        """B and C into the models of worlds ``ids`` where they changed (the prior weight, randomized
+        gains or strengths). Worlds differ in B, C only through a ``ModelRandomizer``, which gives
+        each world its own model; with one shared model all rows are equal and one write does."""
+        rows = np.arange(len(models))[ids] if models[0] is not models[-1] else [0]
+        for i in rows:
+            if np.array_equal(self._written[i, 0], self._b[i]) and np.array_equal(
+                self._written[i, 1], self._c[i]
+            ):
+                continue
+            models[i].actuator_biasprm[:, 1] = -self._b[i]
+            models[i].actuator_biasprm[:, 2] = -self._c[i]
+            self._written[i] = self._b[i], self._c[i]
 
     def begin_step(self, action: np.ndarray, ids: np.ndarray) -> None:
         """Targets q0 + s·clip(a) of worlds ``ids`` for the coming control step, and the law folded
@@ -159,10 +205,11 @@ class PDControl(ControlMode):
         return np.clip(tau, -self.torque_limits, self.torque_limits)
 
 
-CONTROL_MODES: Registry[type[ControlMode]] = Registry("control mode")
+CONTROL_MODES: Registry[Callable[[RobotSpec], ControlMode]] = Registry("control mode")
 CONTROL_MODES.register("torque", TorqueControl)
 CONTROL_MODES.register("position", PositionControl)
 CONTROL_MODES.register("pd", PDControl)
+CONTROL_MODES.register("pd_actuator", lambda robot: PDControl(robot, law="actuator"))
 
 
 def make_control(name: str, robot: RobotSpec) -> ControlMode:

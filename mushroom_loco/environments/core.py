@@ -141,6 +141,7 @@ class LocoWorlds:
         self._all_active = np.ones(n, dtype=bool)
         self._interval_steps = [self._steps_of(hook.interval) for hook in self.hooks]
         self._heading_goal = getattr(self.goal_space, "frame", "world") == "heading"
+        self._has_prior = hasattr(self.control, "prior_weight")
         self._fall_geoms = self._geoms_of(pieces.fall_contact_bodies) if pieces.fall_contact_bodies else None
         self._floor = self.model.geom("floor").id if self._fall_geoms is not None else -1
         self._view: StateView | None = None
@@ -204,11 +205,13 @@ class LocoWorlds:
             ids = sel = np.flatnonzero(active)
         self.previous_action[sel] = self.action[sel]
         self.action[sel] = actions[sel]
-        if self.control.per_substep:
+        if self._has_prior:
             self.control.prior_weight = self.progress.action_prior_weight
+        if self.control.per_substep:
             self.control.begin_step(actions[sel], sel)
         else:
             self._ctrl[:] = self.control.ctrl(actions)
+            self.control.update_models(self.models, sel)
         self._run_physics(active if mask is not None else None)
         self.episode_step[sel] += 1
         for hook in self.hooks:

@@ -129,6 +129,9 @@ class UnitreeGo2(LocoEnv):
         reference_state_init (bool, True): start at a random frame of the clip, in its state;
         commands (VelocityCommand, None): ranges of the ``velocity`` task (default vx ∈ [0.2, 2],
             ωz ∈ [−1.5, 1.5], resampled every 5 s); reference tasks take the clip's command;
+        pd_law (str, "python"): how the PD + prior law runs at each substep: in Python from each
+            substep's state (explicit, as APEX's simulator) or as MuJoCo affine actuators (faster; its
+            damping term is integrated implicitly under implicitfast, see ``PDControl``);
         observation_noise (dict, None): {group: {term: std}}; none by default;
         **kwargs: passed to ``LocoEnv`` (seed, n_worlds, horizon, ...).
     """
@@ -141,6 +144,7 @@ class UnitreeGo2(LocoEnv):
         pushes: VelocityPush | bool = True,
         reference_state_init: bool = True,
         commands: VelocityCommand | None = None,
+        pd_law: str = "python",
         **kwargs,
     ) -> None:
         spec = get_robot("go2")
@@ -169,7 +173,7 @@ class UnitreeGo2(LocoEnv):
         kwargs.setdefault("horizon", 1000)
         super().__init__(
             robot=robot,
-            control=PDControl(robot, action_scale=0.25),
+            control=PDControl(robot, action_scale=0.25, law=pd_law),
             goal=commands if commands is not None else VelocityCommand(),
             fall_limits=GO2_FALL_LIMITS,
             initial_state=DefaultPose(robot.default_qpos, robot.nv),
