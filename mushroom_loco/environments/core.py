@@ -275,7 +275,8 @@ class LocoWorlds:
         return action
 
     def view(self) -> StateView:
-        """The live ``StateView`` of all worlds (rebuilt after a step or a ``refresh``)."""
+        """The live ``StateView`` of all worlds (rebuilt after a step or a ``refresh``). Its
+        kinematics use the base model: per-world parameters (masses, CoM, friction, gains) move no body."""
         self._view = StateView(
             self.layout,
             self.robot,
