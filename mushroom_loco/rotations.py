@@ -90,12 +90,6 @@ def _rpy_scalar(w: float, x: float, y: float, z: float) -> tuple[float, float, f
     return roll, pitch, yaw
 
 
-def roll_pitch(quat: np.ndarray) -> tuple[float, float]:
-    """Roll and pitch of one quaternion, as floats (the fall check's hot path)."""
-    roll, pitch, _ = _rpy_scalar(*quat.tolist())
-    return roll, pitch
-
-
 def quat_to_matrix(quat: np.ndarray, normalize: bool = False) -> np.ndarray:
     """3×3 rotation matrix of a quaternion (w, x, y, z), via MuJoCo's own function.
 

@@ -9,7 +9,10 @@ from mushroom_loco.algorithms.checkpoint import CheckpointError
 from mushroom_loco.algorithms.demonstrations import DemonstrationError, Demonstrations
 from mushroom_loco.algorithms.discriminators import Discriminator, VariationalDiscriminator
 from mushroom_loco.algorithms.gail import GAIL, AdversarialImitation, GAILfO
+from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig
+from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
+from mushroom_loco.algorithms.rollout_storage import RolloutStorage
 from mushroom_loco.algorithms.vail import VAIL, VAILfO
 
 __all__ = [
@@ -17,13 +20,17 @@ __all__ = [
     "VAIL",
     "AdversarialImitation",
     "AdversarialRewardModel",
+    "BatchedPPO",
     "CheckpointError",
     "DemonstrationError",
     "Demonstrations",
     "Discriminator",
     "DiscriminatorConfig",
     "GAILfO",
+    "OnPolicyRunner",
+    "PPOConfig",
     "PolicyOptimizerConfig",
+    "RolloutStorage",
     "TransitionFeatures",
     "VAILfO",
     "VariationalDiscriminator",

@@ -163,7 +163,7 @@ class LocoWorlds:
         ids = np.arange(self.n_worlds) if mask is None else np.flatnonzero(mask)
         if states is not None and len(states) != len(ids):
             raise ValueError(f"got {len(states)} start states for {len(ids)} worlds to reset")
-        self._close_episodes(ids)
+        self._zero_episode_sums(ids)
         for k, i in enumerate(ids):
             state = self.draw_episode_start(self.rngs[i], None if states is None else states[k])
             data = self.datas[i]
@@ -326,7 +326,7 @@ class LocoWorlds:
             raise ValueError(f"a hook interval of {interval} s is shorter than the control step {self.dt} s")
         return steps
 
-    def _close_episodes(self, ids: np.ndarray) -> None:
+    def _zero_episode_sums(self, ids: np.ndarray) -> None:
         for sums in self.episode_sums.values():
             sums[ids] = 0.0
 

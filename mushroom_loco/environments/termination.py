@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from mushroom_loco.environments.state import StateLayout, as_index
-from mushroom_loco.rotations import quat_to_rpy, roll_pitch
+from mushroom_loco.rotations import quat_to_rpy
 
 
 @dataclass(frozen=True)
@@ -38,32 +38,22 @@ class FallCheck:
 
     def __call__(self, qpos: np.ndarray) -> bool | np.ndarray:
         """Fallen? For one state (qpos (nq,), a bool) or a batch (qpos (N, nq), a bool array)."""
-        limits = self.limits
-        if qpos.ndim == 1:  # the single-env hot path: scalar maths
-            roll, pitch = roll_pitch(qpos[self._quat])
-            upright = (
-                abs(roll) <= limits.max_roll
-                and abs(pitch) <= limits.max_pitch
-                and qpos[self._z] >= limits.min_base_height
-            )
-            return not upright  # written as "not upright" so that NaN anywhere falls
-        return self.check(qpos[:, self._z], quat_to_rpy(qpos[:, self._quat]))
+        batch = np.atleast_2d(qpos)
+        fallen = self.check(batch[:, self._z], quat_to_rpy(batch[:, self._quat]))
+        return bool(fallen[0]) if qpos.ndim == 1 else fallen
 
     def check(self, base_height: np.ndarray, rpy: np.ndarray) -> np.ndarray:
-        """Fallen? From (N,) base heights and (N, 3) roll, pitch, yaw (e.g. a ``StateView``'s)."""
+        """Fallen? From (N,) base heights and (N, 3) roll, pitch, yaw (e.g. a ``StateView``'s);
+        written as "not upright" so that NaN anywhere falls."""
         limits = self.limits
         if len(base_height) == 1:  # one world: scalar maths is several times cheaper
             roll, pitch, _ = rpy[0].tolist()
-            z = float(base_height[0])
-            return np.array(
-                [
-                    not (
-                        abs(roll) <= limits.max_roll
-                        and abs(pitch) <= limits.max_pitch
-                        and z >= limits.min_base_height
-                    )
-                ]
+            upright = (
+                abs(roll) <= limits.max_roll
+                and abs(pitch) <= limits.max_pitch
+                and float(base_height[0]) >= limits.min_base_height
             )
+            return np.array([not upright])
         upright = (
             (np.abs(rpy[:, 0]) <= limits.max_roll)
             & (np.abs(rpy[:, 1]) <= limits.max_pitch)
