@@ -189,7 +189,7 @@ def test_ppo_learns_to_bring_point_masses_to_the_origin():
     env = PointMasses(16, seed=0)
     agent = BatchedPPO(env.info, PPOConfig(**TINY), seed=0)
     random_score = mean_episode_reward(agent, deterministic=False)
-    logs = OnPolicyRunner(env, agent, n_steps_per_env=50).learn(40)
+    logs = OnPolicyRunner(env, agent, n_steps_per_env=50).learn(20)
     trained_score = mean_episode_reward(agent, deterministic=True)
     print(f"point masses: random {random_score:.3f}, trained {trained_score:.3f}")
     assert all(math.isfinite(log["value_loss"]) for log in logs)
