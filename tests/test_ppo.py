@@ -280,3 +280,39 @@ def test_runner_on_go2_trot_with_two_critics_and_the_critic_group():
     agent.deterministic = True
     dataset = Core(agent, single).evaluate(n_steps=5)
     assert len(dataset) == 5
+
+
+def test_action_prior_schedules_match_the_paper_at_the_same_fraction_of_training():
+    from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
+
+    exp = ActionPriorSchedule("exponential", total_iterations=200)
+    assert exp.weight(0) == 1.0
+    assert exp.weight(200) == pytest.approx(0.99**240)  # the paper's end: 1000 iterations x 24 steps / 100
+    assert exp.weight(100) == pytest.approx(0.99**120)  # half-way here = half-way there
+    cosine = ActionPriorSchedule("cosine", total_iterations=100, constant=0.2, decay=0.6)
+    assert [cosine.weight(i) for i in (0, 19, 20, 50, 80, 99)] == pytest.approx([1, 1, 1, 0.5, 0, 0])
+    discrete = ActionPriorSchedule("discrete", total_iterations=10)
+    assert [discrete.weight(i) for i in (0, 4, 5, 9, 10)] == [1.0, 1.0, 0.5, 0.5, 0.0]
+    with pytest.raises(ValueError, match="kind"):
+        ActionPriorSchedule("linear")
+
+
+def test_runner_hands_the_prior_weight_to_the_env_and_evaluation_runs_without_it():
+    from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
+    from mushroom_loco.environments.base import LocoEnv
+    from mushroom_loco.environments.vector import BatchedLocoEnv
+
+    env = BatchedLocoEnv("UnitreeGo2.trot", 2, seed=0, randomization=None, pushes=False)
+    agent = BatchedPPO(
+        env.info,
+        PPOConfig(actor_hidden=(8,), critic_hidden=(8,), reward_group_weights=(0.5, 0.5)),
+        critic_obs_dim=env.core.observations["critic"].dim,
+        seed=0,
+    )
+    schedule = ActionPriorSchedule("discrete", total_iterations=2)
+    runner = OnPolicyRunner(env, agent, 4, reward_groups=("task", "imitation"), prior_schedule=schedule)
+    logs = runner.learn(2)
+    assert [log["action_prior_weight"] for log in logs] == [1.0, 0.5]
+    assert env.core.progress.action_prior_weight == 0.5
+    single = LocoEnv.make("UnitreeGo2.trot", seed=0)  # a fresh env (evaluation, deployment): no prior
+    assert single.core.progress.action_prior_weight == 0.0

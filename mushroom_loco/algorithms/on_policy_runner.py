@@ -13,6 +13,7 @@ import time
 
 import numpy as np
 
+from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
 from mushroom_loco.algorithms.ppo import BatchedPPO
 from mushroom_loco.environments.vector import BatchedLocoEnv
 
@@ -26,7 +27,9 @@ class OnPolicyRunner:
         agent (BatchedPPO): the learner; its storage is (re)built here for N worlds × T steps;
         n_steps_per_env (int): T, steps per world and rollout;
         reward_groups (tuple[str, ...], None): the env's reward groups, one per critic, read from
-            ``info["reward_group_<g>"]``; None: the env's scalar reward as the one group.
+            ``info["reward_group_<g>"]``; None: the env's scalar reward as the one group;
+        prior_schedule (ActionPriorSchedule, None): APEX's decaying action-prior weight, handed to the
+            env's control law each iteration (``TrainingProgress.action_prior_weight``); None: no prior.
     """
 
     def __init__(
@@ -35,7 +38,9 @@ class OnPolicyRunner:
         agent: BatchedPPO,
         n_steps_per_env: int,
         reward_groups: tuple[str, ...] | None = None,
+        prior_schedule: ActionPriorSchedule | None = None,
     ) -> None:
+        self.prior_schedule = prior_schedule
         self.reward_groups = None if reward_groups is None else tuple(reward_groups)
         n_groups = 1 if self.reward_groups is None else len(self.reward_groups)
         if n_groups != agent.n_groups:
@@ -63,7 +68,14 @@ class OnPolicyRunner:
         """``n_iterations`` rollouts and updates; one log dict per iteration (callable again to go on)."""
         logs = []
         for _ in range(n_iterations):
-            self.env.set_training_progress(global_step=self.global_step, iteration=self.iteration)
+            prior = 0.0
+            if self.prior_schedule is None:
+                self.env.set_training_progress(global_step=self.global_step, iteration=self.iteration)
+            else:
+                prior = self.prior_schedule.weight(self.iteration)
+                self.env.set_training_progress(
+                    global_step=self.global_step, iteration=self.iteration, action_prior_weight=prior
+                )
             start = time.perf_counter()
             reward_sums = np.zeros(self.agent.n_groups)
             n_episodes = 0
@@ -96,6 +108,7 @@ class OnPolicyRunner:
                 collect_time=collect_time,
                 learn_time=elapsed - collect_time,
                 steps_per_s=n_samples / elapsed,
+                action_prior_weight=prior,
             )
             logs.append(log)
         return logs

@@ -72,8 +72,13 @@ class BatchedLocoEnv:
         """
         return self.core.step_all(actions, mask)
 
-    def set_training_progress(self, global_step: int | None = None, iteration: int | None = None) -> None:
-        self.env.set_training_progress(global_step, iteration)
+    def set_training_progress(
+        self,
+        global_step: int | None = None,
+        iteration: int | None = None,
+        action_prior_weight: float | None = None,
+    ) -> None:
+        self.env.set_training_progress(global_step, iteration, action_prior_weight)
 
     def world_data(self, i: int) -> mujoco.MjData:
         """The MjData of world i (for rendering or contact queries)."""
