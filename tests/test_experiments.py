@@ -139,6 +139,8 @@ def test_killed_run_resumes_from_its_last_checkpoint(expert_path, tmp_path):
     assert f"resuming {tmp_path / '0'} after epoch" in resumed.stdout
     rows = read_metrics(tmp_path / "0")
     assert [row["epoch"] for row in rows] == [1.0, 2.0, 3.0, 4.0]
+    lines = (tmp_path / "0" / "metrics.csv").read_text().splitlines()[1:]
+    assert [line.split(",")[0] for line in lines] == ["1", "2", "3", "4"]  # rewritten rows stay integers
     assert (tmp_path / "0" / "done").exists()
 
 
@@ -259,3 +261,26 @@ def test_state_action_imitation_refuses_actions_of_another_control_mode(expert_p
             results_dir=str(tmp_path),
             **TINY,
         )
+
+
+def test_a_results_folder_is_never_reused_for_another_configuration(expert_path, tmp_path):
+    """Regression (issue 13's report): rerunning with another algorithm in a done GAILfO folder
+    silently returned the GAILfO result."""
+    experiment(dataset_path=str(expert_path), n_epochs=1, seed=0, results_dir=str(tmp_path), **TINY)
+    with pytest.raises(ValueError, match="algorithm: stored 'GAILfO', requested 'VAILfO'"):
+        experiment(
+            dataset_path=str(expert_path),
+            algorithm="VAILfO",
+            n_epochs=1,
+            seed=0,
+            results_dir=str(tmp_path),
+            **TINY,
+        )
+
+
+@pytest.mark.parametrize("option", ["n_epochs", "n_envs", "n_steps_per_fit"])
+def test_bad_counts_are_refused_before_anything_runs(expert_path, tmp_path, option):
+    options = {**TINY, option: -3 if option == "n_epochs" else 0}
+    with pytest.raises(ValueError, match=option):
+        experiment(dataset_path=str(expert_path), results_dir=str(tmp_path), **options)
+    assert not (tmp_path / "0").exists()

@@ -100,12 +100,24 @@ def experiment(
     algo = ALGORITHMS.get(algorithm)
     if best_metric not in BEST_METRICS:
         raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
+    _check_counts(
+        n_epochs=n_epochs,
+        n_steps_per_epoch=n_steps_per_epoch,
+        n_steps_per_fit=n_steps_per_fit,
+        n_eval_episodes=n_eval_episodes,
+        n_envs=n_envs,
+        checkpoint_every=checkpoint_every,
+        expert_samples=expert_samples,
+        expert_noise_seeds=expert_noise_seeds,
+    )
     run_dir = Path(results_dir) / str(seed)
+    config = {**arguments, **hyper, "labels": labels}
+    _check_same_configuration(run_dir, config)
     if (run_dir / "done").exists():
         print(f"{run_dir} is done; delete its 'done' file to run it again")
         return read_last_metrics(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
-    _write_json(run_dir / "config.json", {**arguments, **hyper, "labels": labels})
+    _write_json(run_dir / "config.json", config)
 
     torch.set_num_threads(torch_threads)
     torch.manual_seed(seed)
@@ -296,12 +308,47 @@ def _tensorboard(run_dir: Path):
     return SummaryWriter(logdir=str(run_dir / "tensorboard"))
 
 
+INTEGER_COLUMNS = ("epoch", "env_steps")
+
+# Keys a rerun in the same folder may change: where and how fast it runs, and how far it goes.
+RESUMABLE_KEYS = ("n_epochs", "checkpoint_every", "torch_threads", "results_dir")
+
+
+def _check_counts(**counts: int) -> None:
+    bad = {name: value for name, value in counts.items() if not (isinstance(value, int) and value >= 1)}
+    if bad:
+        raise ValueError(f"these options must be integers >= 1: {bad}")
+
+
+def _check_same_configuration(run_dir: Path, config: dict) -> None:
+    """A results folder belongs to one configuration: refuse a request that differs from the stored one."""
+    stored = _read_json(run_dir / "config.json")
+    if stored is None:
+        return
+    requested = json.loads(json.dumps(config, default=str))
+    differing = sorted(
+        key
+        for key in set(stored) | set(requested)
+        if key not in RESUMABLE_KEYS and stored.get(key) != requested.get(key)
+    )
+    if differing:
+        details = ", ".join(
+            f"{k}: stored {stored.get(k)!r}, requested {requested.get(k)!r}" for k in differing
+        )
+        raise ValueError(
+            f"{run_dir} holds a run of another configuration ({details}); use another results_dir"
+        )
+
+
 def read_metrics(run_dir: Path) -> list[dict]:
     path = Path(run_dir) / "metrics.csv"
     if not path.exists():
         return []
     with path.open() as f:
-        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+        return [
+            {k: int(float(v)) if k in INTEGER_COLUMNS else float(v) for k, v in row.items()}
+            for row in csv.DictReader(f)
+        ]
 
 
 def read_last_metrics(run_dir: Path) -> dict:
