@@ -208,12 +208,7 @@ class LocoEnv(Environment):
         action_prior_weight: float | None = None,
     ) -> None:
         """Where training stands, for curricula and decaying schedules (hooks and control laws read it)."""
-        if global_step is not None:
-            self.core.progress.global_step = int(global_step)
-        if iteration is not None:
-            self.core.progress.iteration = int(iteration)
-        if action_prior_weight is not None:
-            self.core.progress.action_prior_weight = float(action_prior_weight)
+        self.core.progress.update(global_step, iteration, action_prior_weight)
 
     def foot_contacts(self) -> np.ndarray:
         """Whether each foot geom (spec order) touches something, from the current contacts."""

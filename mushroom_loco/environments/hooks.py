@@ -33,6 +33,20 @@ class TrainingProgress:
     iteration: int = 0  # policy updates (fits) made
     action_prior_weight: float = 0.0  # w of an action-prior control law (APEX decays it; 0: deployment)
 
+    def update(
+        self,
+        global_step: int | None = None,
+        iteration: int | None = None,
+        action_prior_weight: float | None = None,
+    ) -> None:
+        """Set the given fields (None leaves a field as it is)."""
+        if global_step is not None:
+            self.global_step = int(global_step)
+        if iteration is not None:
+            self.iteration = int(iteration)
+        if action_prior_weight is not None:
+            self.action_prior_weight = float(action_prior_weight)
+
     def state_dict(self) -> dict[str, float]:
         return {
             "global_step": int(self.global_step),
