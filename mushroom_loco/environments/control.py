@@ -103,10 +103,11 @@ class PositionControl(ControlMode):
 class PDControl(ControlMode):
     """PD position control computed at every physics substep, with an additive action prior:
 
-        τ = clip(m·(kp·(q0 + s·a − q + δ) − kd·q̇ + w·kp·(q_ref − q)), ±τ_max)
+        τ = clip(m·(kp·(q0 + s·a − q + δ) − kd·q̇ + w·(kp·(q_ref − q) − kd·q̇)), ±τ_max)
 
     (APEX, seed 000, eq. 2: the prior torque w·Kp(q_ref − q) pulls towards a reference pose
-    with a weight w the training schedule decays; w = 0 is the deployment controller; the core
+    with a weight w the training schedule decays; the authors' code, ``decap_position``, damps the
+    prior with its own −kd·q̇ term, as here; w = 0 is the deployment controller; the core
     sets w from ``TrainingProgress.action_prior_weight`` before each step). ``kp``, ``kd``, the
     motor offsets δ and strengths m are per-world (N, n_joints) arrays that randomization sets
     (as the APEX authors' code: offsets inside the P term, strength on the total).
@@ -187,7 +188,7 @@ class PDControl(ControlMode):
 
     def begin_step(self, action: np.ndarray, ids: np.ndarray) -> None:
         """Targets q0 + s·clip(a) of worlds ``ids`` for the coming control step, and the law folded
-        into τ = A − B·q − C·q̇ (A = m·kp·(target + δ + w·q_ref), B = m·kp·(1 + w), C = m·kd) so that
+        into τ = A − B·q − C·q̇ (A = m·kp·(target + δ + w·q_ref), B = m·kp·(1 + w), C = m·kd·(1 + w)) so that
         each substep costs three products."""
         self.targets[ids] = self.default_pose + self.action_scale * np.clip(action, -1.0, 1.0)
         kp, strength, w = self.kp[ids], self.motor_strengths[ids], self.prior_weight
@@ -195,7 +196,7 @@ class PDControl(ControlMode):
             strength * kp * (self.targets[ids] + self.motor_offsets[ids] + w * self.prior_targets[ids])
         )
         self._b[ids] = strength * kp * (1.0 + w)
-        self._c[ids] = strength * self.kd[ids]
+        self._c[ids] = strength * self.kd[ids] * (1.0 + w)
 
     def substep_torques(
         self, ids: np.ndarray, joint_pos: np.ndarray, joint_vel: np.ndarray, time: np.ndarray

@@ -37,6 +37,21 @@ from mushroom_loco.environments.view import LayoutSlices, StateView
 from mushroom_loco.robots import RobotSpec
 
 
+def _model_arrays(model: mujoco.MjModel) -> tuple[str, ...]:
+    return tuple(
+        name for name in dir(model) if not name.startswith("_") and isinstance(getattr(model, name), np.ndarray)
+    )
+
+
+def _model_changes(base: mujoco.MjModel, model: mujoco.MjModel) -> dict[str, np.ndarray]:
+    """The array fields of ``model`` that differ from ``base`` (a randomized world's model)."""
+    return {
+        name: getattr(model, name).copy()
+        for name in _model_arrays(base)
+        if not np.array_equal(getattr(model, name), getattr(base, name))
+    }
+
+
 class ActionError(ValueError):
     """An action of the wrong shape or with NaN/inf entries."""
 
@@ -154,7 +169,48 @@ class LocoWorlds:
         self._chunks = [np.arange(i, n, n_threads) for i in range(n_threads)]
         self._chunk_lists = [chunk.tolist() for chunk in self._chunks]  # cheaper to loop over
         # the calling thread steps the first chunk itself; the pool's threads step the others
+        self._n_pool_threads = n_threads - 1
         self._pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
+
+    # snapshots (exact resume) ------------------------------------------------------------------
+    def __getstate__(self) -> dict:
+        """Everything the worlds carry, compactly, so that a pickled env continues bit for bit:
+        each world's MuJoCo integration state (``mjSTATE_INTEGRATION``: time, qpos, qvel, act,
+        warm start, controls, applied forces, ...), each world's model as its differences from the
+        shared one, and all per-world Python state (generators, goals, hooks); no thread pool."""
+        state = self.__dict__.copy()
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        states = []
+        for model, data in zip(self.models, self.datas):
+            vector = np.empty(mujoco.mj_stateSize(model, spec))
+            mujoco.mj_getState(model, data, vector, spec)
+            states.append(vector)
+        state["datas"] = states
+        shared = self.models[0] is self.model
+        state["models"] = None if shared else [_model_changes(self.model, m) for m in self.models]
+        state["_pool"] = None
+        state["_view"] = None
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        if state["models"] is None:
+            self.models = [self.model] * self.n_worlds
+        else:
+            self.models = []
+            for changes in state["models"]:
+                model = copy.copy(self.model)
+                for name, value in changes.items():
+                    getattr(model, name)[...] = value
+                self.models.append(model)
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        self.datas = []
+        for model, vector in zip(self.models, state["datas"]):
+            data = mujoco.MjData(model)
+            mujoco.mj_setState(model, data, vector, spec)
+            mujoco.mj_forward(model, data)  # derived quantities; the next step recomputes them anyway
+            self.datas.append(data)
+        self._pool = ThreadPoolExecutor(self._n_pool_threads) if self._n_pool_threads > 0 else None
 
     # mushroom-rl 2.0 vectorized interface ---------------------------------------------------
     def reset_all(self, mask: np.ndarray | None = None, states: list | None = None) -> np.ndarray:

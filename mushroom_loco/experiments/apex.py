@@ -1,0 +1,195 @@
+"""The APEX study (seed 000): multi-critic PPO with a decaying action prior on the Go2, against
+motion imitation (same rewards and critics, no prior) and the single-critic ablation (appendix
+A.6), as one experiment function for experiment_launcher.
+
+    python -m mushroom_loco.experiments.apex --env_name UnitreeGo2.trot --method apex --seed 0
+
+Every epoch trains ``n_iterations_per_epoch`` PPO iterations of ``n_envs`` × ``n_steps_per_env``
+samples, then evaluates the deterministic policy with the prior off (``TrackingEvaluator``: Table
+2's velocity and height RMS errors, episode length, imitation terms). Files as every
+``ExperimentRunner`` run (``agent_*.pt`` load with ``BatchedPPO.load``, weights_only).
+"""
+
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
+from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
+from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
+from mushroom_loco.environments.randomization import APEX_RANDOMIZATION
+from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.evaluation.tracking import TrackingEvaluator
+from mushroom_loco.experiments.options import HyperParameters
+from mushroom_loco.experiments.runner import ExperimentRunner, check_counts
+from mushroom_loco.registry import Registry
+
+
+@dataclass(frozen=True)
+class Method:
+    """What distinguishes APEX from its baselines: the action prior and the number of critics."""
+
+    prior: bool
+    multi_critic: bool
+
+
+METHODS: Registry[Method] = Registry("APEX method")
+METHODS.register("apex", Method(prior=True, multi_critic=True))
+METHODS.register("motion_imitation", Method(prior=False, multi_critic=True))
+METHODS.register("single_critic", Method(prior=True, multi_critic=False))
+REWARD_GROUPS = ("task", "imitation")
+BEST_METRICS = {"vel_rms": "min", "height_rms": "min", "episode_length": "max"}
+# n_epochs is not among them: the prior schedule is defined on the fraction of the whole run
+RESUMABLE_KEYS = ("checkpoint_every", "torch_threads", "results_dir")
+
+HYPER_PARAMETERS = HyperParameters({"ppo_": PPOConfig(reward_group_weights=(0.5, 0.5))})
+
+
+class OnPolicyTrainer:
+    """An ``ExperimentRunner`` trainer around ``OnPolicyRunner``: epochs of PPO iterations, each
+    summarized as the mean of its iterations' logs, and an evaluation callable."""
+
+    agent_suffix = ".pt"
+
+    def __init__(self, runner: OnPolicyRunner, evaluator, n_iterations: int) -> None:
+        self.runner, self.evaluator, self.n_iterations = runner, evaluator, n_iterations
+
+    def train_epoch(self) -> dict:
+        start = time.perf_counter()
+        logs = self.runner.learn(self.n_iterations)
+        elapsed = time.perf_counter() - start
+        n_samples = self.n_iterations * self.runner.n_steps * self.runner.n_envs
+        keys = [k for k in logs[0] if k not in ("iteration", "global_step", "n_episodes", "steps_per_s")]
+        row = {"env_steps": n_samples, "iteration": logs[-1]["iteration"]}
+        row.update({key: float(np.mean([log[key] for log in logs])) for key in keys})
+        row["action_prior_weight"] = logs[-1]["action_prior_weight"]
+        n_episodes = sum(log["n_episodes"] for log in logs)
+        row["train_episode_length"] = n_samples / self.runner.n_envs / max(n_episodes, 1)
+        row["train_steps_per_s"] = n_samples / elapsed
+        row.update(_episode_reward_sums(self.runner.env.core))
+        return row
+
+    def evaluate(self) -> dict:
+        return self.evaluator(self.runner.agent)
+
+    def save_agent(self, path: Path) -> None:
+        self.runner.agent.save(path)
+
+
+def _episode_reward_sums(core) -> dict[str, float]:
+    """Mean weighted per-term sums of the training episodes that ended since the last call."""
+    episodes = list(core.finished_episodes)
+    core.finished_episodes.clear()
+    return {
+        f"episode_reward_{name}": float(np.mean([e[name] for e in episodes])) if episodes else float("nan")
+        for name in core.reward.weights
+    }
+
+
+def experiment(
+    env_name: str = "UnitreeGo2.trot",
+    method: str = "apex",
+    prior_kind: str = "exponential",
+    n_epochs: int = 50,
+    n_iterations_per_epoch: int = 10,
+    n_envs: int = 32,
+    n_steps_per_env: int = 64,
+    n_eval_envs: int = 16,
+    n_eval_steps: int = 500,
+    reward_weights: str = "paper",
+    randomization: bool = True,
+    pushes: bool = True,
+    eval_pushes: bool = False,
+    pd_law: str = "python",
+    physics_threads: int = 1,
+    checkpoint_every: int = 5,
+    best_metric: str = "vel_rms",
+    torch_threads: int = 1,
+    seed: int = 0,
+    results_dir: str = "./logs",
+    **options,
+) -> dict:
+    """One APEX-study run; returns the last epoch's metrics. Already ``done`` runs return at once.
+
+    env_name: a Go2 task with a reference (UnitreeGo2.trot | pace | pronk | canter | multi);
+    method: apex | motion_imitation | single_critic (``METHODS``); prior_kind: exponential | cosine |
+    discrete (``ActionPriorSchedule``, on the fraction of this run's iterations); reward_weights:
+    paper | code; randomization, pushes: APEX's domain randomization and pushes in training;
+    eval_pushes: pushes while evaluating (off: Table 2 measures tracking, not recovery);
+    best_metric: vel_rms | height_rms | episode_length picks ``agent_best.pt``; ``options``: PPO
+    hyper-parameters ``ppo_<field>`` of ``PPOConfig`` (APEX Table 3 by default; the critics'
+    weights 0.5, 0.5, or 1 for single_critic) and labels (recorded only).
+    """
+    arguments = {k: v for k, v in locals().items() if k != "options"}
+    hyper, labels = HYPER_PARAMETERS.split(options)
+    chosen = METHODS.get(method)
+    if best_metric not in BEST_METRICS:
+        raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
+    check_counts(
+        n_iterations_per_epoch=n_iterations_per_epoch,
+        n_envs=n_envs,
+        n_steps_per_env=n_steps_per_env,
+        n_eval_envs=n_eval_envs,
+        n_eval_steps=n_eval_steps,
+        physics_threads=physics_threads,
+    )
+    config = HYPER_PARAMETERS.config("ppo_", hyper)
+    if not chosen.multi_critic and "ppo_reward_group_weights" not in options:
+        config = replace(config, reward_group_weights=(1.0,))
+    schedule = ActionPriorSchedule(prior_kind, total_iterations=max(n_epochs, 1) * n_iterations_per_epoch)
+    runner_files = ExperimentRunner(
+        Path(results_dir) / str(seed),
+        {**arguments, **hyper, "labels": labels},
+        n_epochs,
+        checkpoint_every,
+        best_metric,
+        BEST_METRICS[best_metric],
+        RESUMABLE_KEYS,
+    )
+    if runner_files.done:
+        print(f"{runner_files.run_dir} is done; delete its 'done' file to run it again")
+        return runner_files.last_metrics()
+    runner_files.prepare()
+    torch.set_num_threads(torch_threads)
+    trainer = runner_files.resume()
+    if trainer is None:
+        torch.manual_seed(seed)
+        np.random.seed(seed)
+        env_kwargs = dict(
+            reward_weights=reward_weights,
+            randomization=APEX_RANDOMIZATION if randomization else None,
+            pd_law=pd_law,
+        )
+        env = BatchedLocoEnv(env_name, n_envs, seed=seed, n_threads=physics_threads, pushes=pushes, **env_kwargs)
+        eval_env = BatchedLocoEnv(
+            env_name, n_eval_envs, seed=seed + 100_000, n_threads=physics_threads, pushes=eval_pushes, **env_kwargs
+        )
+        critic_dim = env.core.observations["critic"].dim
+        agent = BatchedPPO(env.info, config, critic_obs_dim=critic_dim, seed=seed)
+        runner = OnPolicyRunner(
+            env,
+            agent,
+            n_steps_per_env,
+            reward_groups=REWARD_GROUPS if chosen.multi_critic else None,
+            prior_schedule=schedule if chosen.prior else None,
+        )
+        trainer = OnPolicyTrainer(runner, TrackingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
+    return runner_files.run(trainer, log=_log)
+
+
+def _log(row: dict) -> str:
+    return (
+        f"vel RMS {row['vel_rms']:.3f}, height RMS {row['height_rms']:.3f}, length {row['episode_length']:.0f}, "
+        f"w {row['action_prior_weight']:.2f}, {row['env_steps']} steps, {row['wall_time']:.0f} s"
+    )
+
+
+HYPER_PARAMETERS.expose(experiment)
+
+if __name__ == "__main__":
+    from experiment_launcher import run_experiment
+
+    run_experiment(experiment)

@@ -1,0 +1,236 @@
+"""``ExperimentRunner``: what every study's run shares — one results folder per configuration and
+seed, epochs of training and evaluation, ``metrics.csv`` and TensorBoard, agent checkpoints, the
+best agent, and exact resume — so an experiment is a short function that builds a ``Trainer``.
+
+A ``Trainer`` is any object with ``train_epoch() -> dict`` (train, return that epoch's training
+columns, at least ``env_steps``), ``evaluate() -> dict`` (evaluation columns), ``save_agent(path)``
+and the attribute ``agent_suffix`` (".msh", ".pt"). The runner pickles the whole trainer (agent,
+optimizers, envs with every world's MuJoCo state and generators) together with the global numpy,
+torch and Python generators into ``resume.pkl`` at every checkpoint; a run killed at any moment and
+started again continues from there and writes the same metrics as an uninterrupted run (all
+columns but ``wall_time``). ``resume.pkl`` is pickle: load only folders you wrote.
+
+Folder ``<results_dir>/<seed>/``: ``config.json``, ``metrics.csv`` (one row per epoch),
+``tensorboard/``, ``agent_epoch_<E><suffix>`` every ``checkpoint_every`` epochs and at the last,
+``agent_best<suffix>`` + ``best.json`` ({epoch, metric, value}), ``state.json`` (the last
+checkpoint), ``resume.pkl`` and ``done``.
+"""
+
+import csv
+import json
+import pickle
+import random
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+import torch
+
+from mushroom_loco.utils.files import atomic_path
+
+INTEGER_COLUMNS = ("epoch", "env_steps")
+# Keys a rerun in the same folder may change: where and how fast it runs, and how far it goes.
+RESUMABLE_KEYS = ("n_epochs", "checkpoint_every", "torch_threads", "results_dir")
+RESUME_FILE = "resume.pkl"
+
+
+class Trainer(Protocol):
+    agent_suffix: str
+
+    def train_epoch(self) -> dict: ...
+
+    def evaluate(self) -> dict: ...
+
+    def save_agent(self, path: Path) -> None: ...
+
+
+class ExperimentRunner:
+    """One run's folder and epoch loop.
+
+    Args:
+        run_dir (Path): ``<results_dir>/<seed>``;
+        config (dict): the run's whole configuration (JSON-able); a folder holding another
+            configuration (keys other than ``resumable_keys`` differ) is refused;
+        n_epochs (int), checkpoint_every (int): epochs in all, epochs between checkpoints;
+        best_metric (str): the metrics column whose maximum picks ``agent_best``;
+        best_mode (str, "max"): "max" or "min" (errors are minimized);
+        resumable_keys (tuple): config keys a rerun may change.
+    """
+
+    def __init__(
+        self,
+        run_dir: str | Path,
+        config: dict,
+        n_epochs: int,
+        checkpoint_every: int,
+        best_metric: str,
+        best_mode: str = "max",
+        resumable_keys: tuple[str, ...] = RESUMABLE_KEYS,
+    ) -> None:
+        if best_mode not in ("max", "min"):
+            raise ValueError(f"best_mode must be 'max' or 'min', got {best_mode!r}")
+        check_counts(n_epochs=n_epochs, checkpoint_every=checkpoint_every)
+        self.run_dir = Path(run_dir)
+        self.config = config
+        self.n_epochs, self.checkpoint_every = n_epochs, checkpoint_every
+        self.best_metric, self.best_mode = best_metric, best_mode
+        self.resumable_keys = resumable_keys
+        check_same_configuration(self.run_dir, config, resumable_keys)
+
+    @property
+    def done(self) -> bool:
+        return (self.run_dir / "done").exists()
+
+    def last_metrics(self) -> dict:
+        rows = read_metrics(self.run_dir)
+        return rows[-1] if rows else {}
+
+    def prepare(self) -> None:
+        """Create the folder and write ``config.json`` (after the checks, before any work)."""
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        write_json(self.run_dir / "config.json", self.config)
+
+    def resume(self):
+        """The trainer of the last checkpoint, with the global generators as they were then, or None."""
+        path = self.run_dir / RESUME_FILE
+        state = read_json(self.run_dir / "state.json")
+        if state is None or state["epoch"] == 0 or not path.exists():
+            return None
+        with path.open("rb") as f:
+            snapshot = pickle.load(f)
+        if snapshot["epoch"] != state["epoch"]:
+            raise RuntimeError(f"{path} is of epoch {snapshot['epoch']}, state.json of {state['epoch']}")
+        set_global_rng_state(snapshot["rng"])
+        print(f"resuming {self.run_dir} after epoch {state['epoch']}")
+        return snapshot["trainer"]
+
+    def run(self, trainer: Trainer, log: Callable[[dict], str] | None = None) -> dict:
+        """Epochs from the last checkpoint to ``n_epochs``; returns the last row."""
+        state = read_json(self.run_dir / "state.json") or {"epoch": 0, "env_steps": 0, "wall_time": 0.0}
+        rows = read_metrics(self.run_dir)[: state["epoch"]]
+        writer = _tensorboard(self.run_dir, purge_step=state["env_steps"] if rows else None)
+        row: dict = rows[-1] if rows else {}
+        for epoch in range(state["epoch"] + 1, self.n_epochs + 1):
+            start = time.perf_counter()
+            train = trainer.train_epoch()
+            state["env_steps"] += int(train.pop("env_steps"))
+            evaluation = trainer.evaluate()
+            state["wall_time"] += time.perf_counter() - start
+            row = {"epoch": epoch, "env_steps": state["env_steps"], **train, **evaluation}
+            row["wall_time"] = state["wall_time"]
+            rows.append(row)
+            write_metrics(self.run_dir, rows)
+            for key, value in row.items():
+                writer.add_scalar(key, value, state["env_steps"])
+            writer.flush()
+            self._update_best(trainer, epoch, row)
+            if epoch % self.checkpoint_every == 0 or epoch == self.n_epochs:
+                self._checkpoint(trainer, epoch, state)
+            print(f"[{self.run_dir}] epoch {epoch}: " + (log(row) if log else _default_log(row)))
+        writer.close()
+        (self.run_dir / "done").write_text(time.strftime("%Y-%m-%d %H:%M:%S"))
+        return row
+
+    def _update_best(self, trainer: Trainer, epoch: int, row: dict) -> None:
+        if self.best_metric not in row:
+            raise KeyError(f"best_metric {self.best_metric!r} is not a metrics column: {sorted(row)}")
+        value = row[self.best_metric]
+        best = read_json(self.run_dir / "best.json")
+        if (
+            best is None
+            or best.get("metric") != self.best_metric
+            or (value > best["value"] if self.best_mode == "max" else value < best["value"])
+        ):
+            trainer.save_agent(self.run_dir / f"agent_best{trainer.agent_suffix}")
+            write_json(self.run_dir / "best.json", {"epoch": epoch, "metric": self.best_metric, "value": value})
+
+    def _checkpoint(self, trainer: Trainer, epoch: int, state: dict) -> None:
+        trainer.save_agent(self.run_dir / f"agent_epoch_{epoch}{trainer.agent_suffix}")
+        with atomic_path(self.run_dir / RESUME_FILE) as tmp, tmp.open("wb") as f:
+            pickle.dump({"epoch": epoch, "trainer": trainer, "rng": global_rng_state()}, f, protocol=5)
+        state["epoch"] = epoch
+        write_json(self.run_dir / "state.json", state)
+
+
+def _default_log(row: dict) -> str:
+    return f"{row['env_steps']} steps, {row['wall_time']:.0f} s"
+
+
+def global_rng_state() -> dict:
+    return {"numpy": np.random.get_state(), "torch": torch.get_rng_state(), "python": random.getstate()}
+
+
+def set_global_rng_state(state: dict) -> None:
+    np.random.set_state(state["numpy"])
+    torch.set_rng_state(state["torch"])
+    random.setstate(state["python"])
+
+
+def check_counts(**counts: int) -> None:
+    bad = {name: value for name, value in counts.items() if not (isinstance(value, int) and value >= 1)}
+    if bad:
+        raise ValueError(f"these options must be integers >= 1: {bad}")
+
+
+def check_same_configuration(run_dir: Path, config: dict, resumable_keys=RESUMABLE_KEYS) -> None:
+    """A results folder belongs to one configuration: refuse a request that differs from the stored one."""
+    stored = read_json(Path(run_dir) / "config.json")
+    if stored is None:
+        return
+    requested = json.loads(json.dumps(config, default=str))
+    differing = sorted(
+        key
+        for key in set(stored) | set(requested)
+        if key not in resumable_keys and stored.get(key) != requested.get(key)
+    )
+    if differing:
+        details = ", ".join(f"{k}: stored {stored.get(k)!r}, requested {requested.get(k)!r}" for k in differing)
+        raise ValueError(f"{run_dir} holds a run of another configuration ({details}); use another results_dir")
+
+
+def _tensorboard(run_dir: Path, purge_step: int | None):
+    from tensorboardX import SummaryWriter
+
+    # on resume, events written after the checkpoint (by the killed run) are purged
+    return SummaryWriter(logdir=str(run_dir / "tensorboard"), purge_step=purge_step)
+
+
+def read_metrics(run_dir: str | Path) -> list[dict]:
+    path = Path(run_dir) / "metrics.csv"
+    if not path.exists():
+        return []
+    with path.open() as f:
+        return [{k: _number(k, v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def _number(column: str, text: str) -> int | float:
+    """A cell as written: integers stay integers (counts), the rest are floats."""
+    if column in INTEGER_COLUMNS:
+        return int(float(text))
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)
+
+
+def read_last_metrics(run_dir: str | Path) -> dict:
+    rows = read_metrics(run_dir)
+    return rows[-1] if rows else {}
+
+
+def write_metrics(run_dir: Path, rows: list[dict]) -> None:
+    with atomic_path(Path(run_dir) / "metrics.csv") as tmp, tmp.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def write_json(path: Path, data: dict) -> None:
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps(data, indent=2, default=str))
+
+
+def read_json(path: Path) -> dict | None:
+    return json.loads(path.read_text()) if path.exists() else None

@@ -1,0 +1,104 @@
+"""The APEX study's experiment: methods as options of one agent, evaluation with the prior off,
+checked options, and a run killed mid-epoch that resumes to the same metrics cell for cell."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from mushroom_loco.algorithms.ppo import BatchedPPO
+from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.evaluation.tracking import TrackingEvaluator
+from mushroom_loco.experiments.apex import experiment
+from mushroom_loco.experiments.runner import read_metrics
+
+TINY = dict(
+    n_epochs=2,
+    n_iterations_per_epoch=2,
+    n_envs=4,
+    n_steps_per_env=16,
+    n_eval_envs=2,
+    n_eval_steps=40,
+    ppo_actor_hidden="32,32",
+    ppo_critic_hidden="32,32",
+)
+# columns that measure time, not learning
+TIMING_COLUMNS = {"wall_time", "collect_time", "learn_time", "train_steps_per_s"}
+
+
+def test_methods_differ_only_in_prior_and_critics(tmp_path):
+    rows = {m: experiment(method=m, results_dir=str(tmp_path / m), **TINY) for m in ("apex", "motion_imitation", "single_critic")}
+    assert rows["apex"]["action_prior_weight"] > 0.1
+    assert rows["single_critic"]["action_prior_weight"] == rows["apex"]["action_prior_weight"]
+    assert rows["motion_imitation"]["action_prior_weight"] == 0.0
+    for method, row in rows.items():
+        assert row["env_steps"] == 2 * 2 * 4 * 16
+        assert np.isfinite(row["vel_rms"]) and row["vel_rms"] >= 0, method
+        assert 1 <= row["episode_length"] <= 40
+    assert BatchedPPO.load(tmp_path / "apex" / "0" / "agent_best.pt").n_groups == 2
+    assert BatchedPPO.load(tmp_path / "single_critic" / "0" / "agent_best.pt").n_groups == 1
+    weights = [r["action_prior_weight"] for r in read_metrics(tmp_path / "apex" / "0")]
+    assert weights[1] < weights[0]  # the prior decays over the run
+
+
+def test_evaluation_runs_with_the_prior_off():
+    env = BatchedLocoEnv("UnitreeGo2.trot", 2, seed=0, n_threads=1, pushes=False)
+    env.set_training_progress(action_prior_weight=1.0)
+    agent = BatchedPPO(env.info, critic_obs_dim=env.core.observations["critic"].dim, seed=0)
+    metrics = TrackingEvaluator(env, n_steps=20)(agent)
+    assert env.core.control.prior_weight == 0.0 and env.core.progress.action_prior_weight == 0.0
+    assert {"vel_rms", "height_rms", "episode_length", "eval_imitation_joint_angles"} <= set(metrics)
+    assert not agent.deterministic  # restored after the evaluation
+
+
+def test_bad_options_are_refused_before_anything_runs(tmp_path):
+    with pytest.raises(KeyError, match="method"):
+        experiment(method="amp", results_dir=str(tmp_path), **TINY)
+    with pytest.raises(ValueError, match="n_envs"):
+        experiment(results_dir=str(tmp_path), **{**TINY, "n_envs": 0})
+    with pytest.raises(TypeError, match="ppo_lr"):
+        experiment(results_dir=str(tmp_path), ppo_learning_rate=1e-3, **TINY)
+    assert not (tmp_path / "0").exists()
+    experiment(results_dir=str(tmp_path), **TINY)
+    with pytest.raises(ValueError, match="method"):
+        experiment(method="motion_imitation", results_dir=str(tmp_path), **TINY)
+
+
+def _args(results_dir):
+    run = {**TINY, "n_epochs": 4, "n_iterations_per_epoch": 3, "checkpoint_every": 1}
+    return [sys.executable, "-m", "mushroom_loco.experiments.apex", "--results_dir", str(results_dir)] + [
+        f"--{key}={value}" for key, value in run.items()
+    ]
+
+
+def _cells(run_dir):
+    with (run_dir / "metrics.csv").open() as f:
+        return [{k: v for k, v in row.items() if k not in TIMING_COLUMNS} for row in csv.DictReader(f)]
+
+
+@pytest.mark.learning
+def test_run_killed_mid_epoch_resumes_to_the_same_metrics(tmp_path):
+    env = dict(os.environ, MUJOCO_GL="egl")
+    whole = subprocess.run(_args(tmp_path / "whole"), capture_output=True, text=True, env=env, timeout=300)
+    assert whole.returncode == 0, whole.stdout + whole.stderr
+    process = subprocess.Popen(_args(tmp_path / "killed"), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env)
+    state = tmp_path / "killed" / "0" / "state.json"
+    deadline = time.time() + 120
+    while time.time() < deadline and not (state.exists() and json.loads(state.read_text())["epoch"] >= 1):
+        time.sleep(0.05)
+    time.sleep(0.3)  # into the next epoch
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    killed_at = json.loads(state.read_text())["epoch"]
+    assert 1 <= killed_at < 4
+    resumed = subprocess.run(_args(tmp_path / "killed"), capture_output=True, text=True, env=env, timeout=300)
+    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    assert "resuming" in resumed.stdout
+    expected, got = _cells(tmp_path / "whole" / "0"), _cells(tmp_path / "killed" / "0")
+    assert len(got) == 4 and got == expected
