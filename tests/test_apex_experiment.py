@@ -33,7 +33,10 @@ TIMING_COLUMNS = {"wall_time", "collect_time", "learn_time", "train_steps_per_s"
 
 
 def test_methods_differ_only_in_prior_and_critics(tmp_path):
-    rows = {m: experiment(method=m, results_dir=str(tmp_path / m), **TINY) for m in ("apex", "motion_imitation", "single_critic")}
+    rows = {
+        m: experiment(method=m, results_dir=str(tmp_path / m), **TINY)
+        for m in ("apex", "motion_imitation", "single_critic")
+    }
     assert rows["apex"]["action_prior_weight"] > 0.1
     assert rows["single_critic"]["action_prior_weight"] == rows["apex"]["action_prior_weight"]
     assert rows["motion_imitation"]["action_prior_weight"] == 0.0
@@ -87,7 +90,9 @@ def test_run_killed_mid_epoch_resumes_to_the_same_metrics(tmp_path):
     env = dict(os.environ, MUJOCO_GL="egl")
     whole = subprocess.run(_args(tmp_path / "whole"), capture_output=True, text=True, env=env, timeout=300)
     assert whole.returncode == 0, whole.stdout + whole.stderr
-    process = subprocess.Popen(_args(tmp_path / "killed"), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env)
+    process = subprocess.Popen(
+        _args(tmp_path / "killed"), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env
+    )
     state = tmp_path / "killed" / "0" / "state.json"
     deadline = time.time() + 120
     while time.time() < deadline and not (state.exists() and json.loads(state.read_text())["epoch"] >= 1):

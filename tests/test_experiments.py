@@ -106,42 +106,44 @@ def test_unknown_best_metric_raises(expert_path, tmp_path):
         experiment(dataset_path=str(expert_path), best_metric="J", results_dir=str(tmp_path), **TINY)
 
 
+def _run_args(expert_path, results_dir) -> list[str]:
+    args = [sys.executable, "-m", "mushroom_loco.experiments.imitation", "--dataset_path", str(expert_path)]
+    args += ["--n_epochs", "4", "--checkpoint_every", "1", "--seed", "0", "--results_dir", str(results_dir)]
+    run = {**TINY, "n_steps_per_epoch": 2000, "policy_kind": "ppo"}  # GAILfO-PPO, as the report
+    return args + [f"--{key}={value}" for key, value in run.items()]
+
+
 @pytest.mark.learning
-def test_killed_run_resumes_from_its_last_checkpoint(expert_path, tmp_path):
-    args = [
-        sys.executable,
-        "-m",
-        "mushroom_loco.experiments.imitation",
-        "--dataset_path",
-        str(expert_path),
-        "--n_epochs",
-        "4",
-        "--checkpoint_every",
-        "1",
-        "--seed",
-        "0",
-        "--results_dir",
-        str(tmp_path),
-    ]
-    args += [f"--{key}={value}" for key, value in {**TINY, "n_steps_per_epoch": 2000}.items()]
+def test_killed_run_resumes_to_the_uninterrupted_metrics(expert_path, tmp_path):
     env = dict(os.environ, MUJOCO_GL="egl")
+    whole = subprocess.run(
+        _run_args(expert_path, tmp_path / "whole"), capture_output=True, text=True, env=env
+    )
+    assert whole.returncode == 0, whole.stdout + whole.stderr
+    args = _run_args(expert_path, tmp_path / "killed")
     process = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env)
-    state = tmp_path / "0" / "state.json"
+    state = tmp_path / "killed" / "0" / "state.json"
     deadline = time.time() + 120
-    while time.time() < deadline and not (state.exists() and json.loads(state.read_text())["epoch"] >= 1):
-        time.sleep(0.2)
+    while time.time() < deadline and not (state.exists() and json.loads(state.read_text())["epoch"] >= 2):
+        time.sleep(0.05)
+    time.sleep(0.2)  # into the next epoch
     process.send_signal(signal.SIGKILL)
     process.wait()
     killed_at = json.loads(state.read_text())["epoch"]
-    assert 1 <= killed_at < 4 and not (tmp_path / "0" / "done").exists()
+    assert 2 <= killed_at < 4 and not (tmp_path / "killed" / "0" / "done").exists()
     resumed = subprocess.run(args, capture_output=True, text=True, env=env, timeout=300)
     assert resumed.returncode == 0, resumed.stdout + resumed.stderr
-    assert f"resuming {tmp_path / '0'} after epoch" in resumed.stdout
-    rows = read_metrics(tmp_path / "0")
-    assert [row["epoch"] for row in rows] == [1.0, 2.0, 3.0, 4.0]
-    lines = (tmp_path / "0" / "metrics.csv").read_text().splitlines()[1:]
-    assert [line.split(",")[0] for line in lines] == ["1", "2", "3", "4"]  # rewritten rows stay integers
-    assert (tmp_path / "0" / "done").exists()
+    assert f"resuming {tmp_path / 'killed' / '0'} after epoch" in resumed.stdout
+    lines = (tmp_path / "killed" / "0" / "metrics.csv").read_text().splitlines()[1:]
+    assert [line.split(",")[:2] for line in lines] == [[str(e), str(2000 * e)] for e in (1, 2, 3, 4)]
+    cells = [
+        {k: v for k, v in row.items() if k != "wall_time"} for row in read_metrics(tmp_path / "killed" / "0")
+    ]
+    expected = [
+        {k: v for k, v in row.items() if k != "wall_time"} for row in read_metrics(tmp_path / "whole" / "0")
+    ]
+    assert cells == expected  # cell for cell, as if never interrupted
+    assert (tmp_path / "killed" / "0" / "done").exists()
 
 
 def load_launcher():

@@ -39,7 +39,9 @@ from mushroom_loco.robots import RobotSpec
 
 def _model_arrays(model: mujoco.MjModel) -> tuple[str, ...]:
     return tuple(
-        name for name in dir(model) if not name.startswith("_") and isinstance(getattr(model, name), np.ndarray)
+        name
+        for name in dir(model)
+        if not name.startswith("_") and isinstance(getattr(model, name), np.ndarray)
     )
 
 

@@ -75,6 +75,9 @@ class OnPolicyTrainer:
     def evaluate(self) -> dict:
         return self.evaluator(self.runner.agent)
 
+    def checkpoint_summary(self) -> dict:
+        return {"training_progress": self.runner.env.core.progress.state_dict()}
+
     def save_agent(self, path: Path) -> None:
         self.runner.agent.save(path)
 
@@ -163,9 +166,16 @@ def experiment(
             randomization=APEX_RANDOMIZATION if randomization else None,
             pd_law=pd_law,
         )
-        env = BatchedLocoEnv(env_name, n_envs, seed=seed, n_threads=physics_threads, pushes=pushes, **env_kwargs)
+        env = BatchedLocoEnv(
+            env_name, n_envs, seed=seed, n_threads=physics_threads, pushes=pushes, **env_kwargs
+        )
         eval_env = BatchedLocoEnv(
-            env_name, n_eval_envs, seed=seed + 100_000, n_threads=physics_threads, pushes=eval_pushes, **env_kwargs
+            env_name,
+            n_eval_envs,
+            seed=seed + 100_000,
+            n_threads=physics_threads,
+            pushes=eval_pushes,
+            **env_kwargs,
         )
         critic_dim = env.core.observations["critic"].dim
         agent = BatchedPPO(env.info, config, critic_obs_dim=critic_dim, seed=seed)
@@ -182,7 +192,8 @@ def experiment(
 
 def _log(row: dict) -> str:
     return (
-        f"vel RMS {row['vel_rms']:.3f}, height RMS {row['height_rms']:.3f}, length {row['episode_length']:.0f}, "
+        f"vel RMS {row['vel_rms']:.3f}, height RMS {row['height_rms']:.3f}, "
+        f"length {row['episode_length']:.0f}, "
         f"w {row['action_prior_weight']:.2f}, {row['env_steps']} steps, {row['wall_time']:.0f} s"
     )
 

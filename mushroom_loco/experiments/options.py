@@ -28,9 +28,13 @@ class HyperParameters:
                 if typing.get_origin(kind) is tuple:
                     kind, value = str, ",".join(str(v) for v in value)
                 elif kind not in (str, int, float, bool):
-                    raise TypeError(f"{type(defaults).__name__}.{field.name}: {kind} has no command-line form")
+                    raise TypeError(
+                        f"{type(defaults).__name__}.{field.name}: {kind} has no command-line form"
+                    )
                 params.append(
-                    inspect.Parameter(prefix + field.name, inspect.Parameter.KEYWORD_ONLY, default=value, annotation=kind)
+                    inspect.Parameter(
+                        prefix + field.name, inspect.Parameter.KEYWORD_ONLY, default=value, annotation=kind
+                    )
                 )
         return params
 
@@ -42,7 +46,9 @@ class HyperParameters:
         """
         defaults = {p.name: p.default for p in self.parameters}
         fields = {f.name for config in self.configs.values() for f in dataclasses.fields(config)}
-        typos = [k for k in options if k not in defaults and (k.startswith(tuple(self.configs)) or k in fields)]
+        typos = [
+            k for k in options if k not in defaults and (k.startswith(tuple(self.configs)) or k in fields)
+        ]
         if typos:
             raise TypeError(f"unknown hyper-parameters {typos}; expected one of: {', '.join(defaults)}")
         hyper = {name: options.get(name, default) for name, default in defaults.items()}
@@ -65,8 +71,13 @@ class HyperParameters:
         experiment_launcher's argparse offers them; ``function`` takes them through ``options``."""
         signature = inspect.signature(function)
         parameters = list(signature.parameters.values())
-        function.__signature__ = signature.replace(parameters=[*parameters[:-1], *self.parameters, parameters[-1]])
-        function.__annotations__ = {**function.__annotations__, **{p.name: p.annotation for p in self.parameters}}
+        function.__signature__ = signature.replace(
+            parameters=[*parameters[:-1], *self.parameters, parameters[-1]]
+        )
+        function.__annotations__ = {
+            **function.__annotations__,
+            **{p.name: p.annotation for p in self.parameters},
+        }
 
 
 def parse_tuple(name: str, text: str, item: type) -> tuple:

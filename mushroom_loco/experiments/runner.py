@@ -4,11 +4,12 @@ best agent, and exact resume — so an experiment is a short function that build
 
 A ``Trainer`` is any object with ``train_epoch() -> dict`` (train, return that epoch's training
 columns, at least ``env_steps``), ``evaluate() -> dict`` (evaluation columns), ``save_agent(path)``
-and the attribute ``agent_suffix`` (".msh", ".pt"). The runner pickles the whole trainer (agent,
+the attribute ``agent_suffix`` (".msh", ".pt"), and optionally ``checkpoint_summary() -> dict``
+(readable facts for ``state.json``, e.g. the training progress). The runner pickles the whole trainer (agent,
 optimizers, envs with every world's MuJoCo state and generators) together with the global numpy,
 torch and Python generators into ``resume.pkl`` at every checkpoint; a run killed at any moment and
 started again continues from there and writes the same metrics as an uninterrupted run (all
-columns but ``wall_time``). ``resume.pkl`` is pickle: load only folders you wrote.
+columns but time measurements). ``resume.pkl`` is pickle: load only folders you wrote.
 
 Folder ``<results_dir>/<seed>/``: ``config.json``, ``metrics.csv`` (one row per epoch),
 ``tensorboard/``, ``agent_epoch_<E><suffix>`` every ``checkpoint_every`` epochs and at the last,
@@ -144,13 +145,18 @@ class ExperimentRunner:
             or (value > best["value"] if self.best_mode == "max" else value < best["value"])
         ):
             trainer.save_agent(self.run_dir / f"agent_best{trainer.agent_suffix}")
-            write_json(self.run_dir / "best.json", {"epoch": epoch, "metric": self.best_metric, "value": value})
+            write_json(
+                self.run_dir / "best.json", {"epoch": epoch, "metric": self.best_metric, "value": value}
+            )
 
     def _checkpoint(self, trainer: Trainer, epoch: int, state: dict) -> None:
         trainer.save_agent(self.run_dir / f"agent_epoch_{epoch}{trainer.agent_suffix}")
         with atomic_path(self.run_dir / RESUME_FILE) as tmp, tmp.open("wb") as f:
             pickle.dump({"epoch": epoch, "trainer": trainer, "rng": global_rng_state()}, f, protocol=5)
         state["epoch"] = epoch
+        summary = getattr(trainer, "checkpoint_summary", None)  # readable extras, e.g. training progress
+        if summary is not None:
+            state.update(summary())
         write_json(self.run_dir / "state.json", state)
 
 
@@ -186,8 +192,12 @@ def check_same_configuration(run_dir: Path, config: dict, resumable_keys=RESUMAB
         if key not in resumable_keys and stored.get(key) != requested.get(key)
     )
     if differing:
-        details = ", ".join(f"{k}: stored {stored.get(k)!r}, requested {requested.get(k)!r}" for k in differing)
-        raise ValueError(f"{run_dir} holds a run of another configuration ({details}); use another results_dir")
+        details = ", ".join(
+            f"{k}: stored {stored.get(k)!r}, requested {requested.get(k)!r}" for k in differing
+        )
+        raise ValueError(
+            f"{run_dir} holds a run of another configuration ({details}); use another results_dir"
+        )
 
 
 def _tensorboard(run_dir: Path, purge_step: int | None):
