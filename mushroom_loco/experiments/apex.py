@@ -67,7 +67,7 @@ class OnPolicyTrainer:
         row.update({key: float(np.mean([log[key] for log in logs])) for key in keys})
         row["action_prior_weight"] = logs[-1]["action_prior_weight"]
         n_episodes = sum(log["n_episodes"] for log in logs)
-        row["train_episode_length"] = n_samples / self.runner.n_envs / max(n_episodes, 1)
+        row["train_episode_length"] = n_samples / max(n_episodes, 1)  # mean length of the episodes that ended
         row["train_steps_per_s"] = n_samples / elapsed
         row.update(_episode_reward_sums(self.runner.env.core))
         return row
