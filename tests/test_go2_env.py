@@ -19,7 +19,7 @@ QUIET = dict(randomization=None, pushes=False)
 
 
 def test_tasks_are_registered_with_the_apex_timing():
-    assert set(GO2_TASKS.names()) == {"trot", "pace", "pronk", "canter", "multi", "velocity"}
+    assert set(GO2_TASKS.names()) == {"trot", "pace", "pronk", "canter", "multi", "gaits", "velocity"}
     env = LocoEnv.make("UnitreeGo2.trot")
     assert env.info.dt == pytest.approx(0.02) and env.model.opt.timestep == pytest.approx(0.005)
     assert env.info.horizon == 1000  # 20 s
@@ -69,7 +69,7 @@ def test_pd_and_prior_torque_equal_the_formula_at_every_substep():
     limits = np.asarray(env.robot.torque_limits)
     for q, qd, tau in calls:
         pd = kp * (np.asarray(APEX_DEFAULT_POSE) + 0.25 * action - q[0] + offset) - kd * qd[0]
-        expected = np.clip(strength * (pd + 0.6 * kp * (prior - q[0])), -limits, limits)
+        expected = np.clip(strength * (pd + 0.6 * (kp * (prior - q[0]) - kd * qd[0])), -limits, limits)
         np.testing.assert_allclose(tau[0], expected, rtol=1e-12)
 
 

@@ -13,12 +13,18 @@ GAILfO/VAILfO (torque; straight), ``tasks`` straight, 8 directions, 8 directions
 
 from __future__ import annotations
 
-import argparse
+import sys
+from functools import partial
 from itertools import product
+from pathlib import Path
 
-from experiment_launcher import Launcher
+if not __package__:  # run as a file: make the repository's ``launchers`` package importable
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from mushroom_loco.registry import Registry
+from launchers.common import Study  # noqa: E402
+from launchers.common import build_launcher as build_study_launcher  # noqa: E402
+from launchers.common import main as study_main  # noqa: E402
+from mushroom_loco.registry import Registry  # noqa: E402
 
 EXPERIMENT_MODULE = "mushroom_loco.experiments.imitation"
 FULL = dict(
@@ -56,54 +62,23 @@ GRIDS.register(
 )
 
 
-def grid(name: str) -> list[dict]:
-    """Experiment configurations of one grid (a fresh copy of each, so callers may change them)."""
-    return [dict(config) for config in GRIDS.get(name)]
+STUDY = Study(
+    name="a1_irl",
+    module=EXPERIMENT_MODULE,
+    grids=GRIDS,
+    full=FULL,
+    quick=QUICK,
+    n_cores=2,
+    memory_per_core=3000,
+    days=3,
+    hours=0,
+)
 
 
-def build_launcher(
-    grid_name: str,
-    quick: bool,
-    base_dir: str = "./logs",
-    n_seeds: int = 5,
-    n_exps_in_parallel: int = 1,
-    use_timestamp: bool = True,
-) -> Launcher:
-    launcher = Launcher(
-        exp_name=f"a1_irl_{grid_name}",
-        exp_file=EXPERIMENT_MODULE,
-        n_seeds=n_seeds,
-        n_cores=2,
-        memory_per_core=3000,
-        days=3,
-        hours=0,
-        base_dir=base_dir,
-        n_exps_in_parallel=n_exps_in_parallel,
-        use_timestamp=use_timestamp,
-    )
-    schedule = QUICK if quick else FULL
-    for name in GRIDS.names() if grid_name == "all" else (grid_name,):
-        for config in grid(name):
-            launcher.add_experiment(grid__=name, **config, **schedule)
-    return launcher
-
-
-def main() -> None:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
-    parser.add_argument("--grid", default="all", help=f"{', '.join(GRIDS.names())} or all")
-    parser.add_argument("--local", action="store_true", help="run with joblib here instead of SLURM")
-    parser.add_argument("--test", action="store_true", help="build the grid and scripts, run/submit nothing")
-    parser.add_argument("--quick", action="store_true", help="short schedule for a smoke run")
-    parser.add_argument("--base-dir", default="./logs")
-    parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument(
-        "--parallel", type=int, default=1, help="experiments at once (joblib / per SLURM job)"
-    )
-    args = parser.parse_args()
-    launcher = build_launcher(args.grid, args.quick, args.base_dir, args.seeds, args.parallel)
-    launcher.run(local=args.local, test=args.test)
+# the study's API: grid(name), build_launcher(grid_name, quick, base_dir, n_seeds, ...), main()
+grid = STUDY.grid
+build_launcher = partial(build_study_launcher, STUDY)
+main = partial(study_main, STUDY, __doc__)
 
 
 if __name__ == "__main__":

@@ -5,8 +5,10 @@ randomization and pushes.
 
 Tasks: ``trot``, ``pace``, ``pronk``, ``canter`` (one reference gait each, the APEX authors' clips
 converted to our Go2), ``multi`` (their gait-switch clip: amble, pronk, pace, trot, canter as phase
-intervals of one clip) and ``velocity`` (no reference: commands sampled from ranges, resampled
-every 5 s). ``LocoEnv.make("UnitreeGo2.trot")``.
+intervals of one clip), ``gaits`` (pace, pronk, trot and canter as four clips in one policy:
+``MultiGaitReference`` gives gait k the phase interval [k/4, (k+1)/4), drawn per world at reset;
+hold φ in an interval to execute its gait) and ``velocity`` (no reference: commands sampled from
+ranges, resampled every 5 s). ``LocoEnv.make("UnitreeGo2.trot")``.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from mushroom_loco.environments.base import LocoEnv
 from mushroom_loco.environments.commands import CommandResampler, VelocityCommand
 from mushroom_loco.environments.control import PDControl
 from mushroom_loco.environments.initial_state import DefaultPose
+from mushroom_loco.environments.multi_gait import MultiGaitReference
 from mushroom_loco.environments.perturbations import VelocityPush
 from mushroom_loco.environments.randomization import APEX_RANDOMIZATION, ModelRandomizer, RandomizationRanges
 from mushroom_loco.environments.reference import ReferenceMotion
@@ -52,6 +55,7 @@ OBS_SCALES = {
 @dataclass(frozen=True)
 class Go2Task:
     clip: str | None  # reference clip in robots/go2/reference, None: velocity commands only
+    gaits: tuple[str, ...] = ()  # several clips, one phase interval each (MultiGaitReference)
 
 
 GO2_TASKS: Registry[Go2Task] = Registry("UnitreeGo2 task", error=UnknownEnvironmentError)
@@ -64,6 +68,7 @@ for _task, _clip in {
     "velocity": None,
 }.items():
     GO2_TASKS.register(_task, Go2Task(_clip))
+GO2_TASKS.register("gaits", Go2Task(None, gaits=("pace", "pronk", "trot", "canter")))  # APEX's Fig. 4 order
 
 
 def standing_height(robot: RobotSpec) -> float:
@@ -129,6 +134,8 @@ class UnitreeGo2(LocoEnv):
         reference_state_init (bool, True): start at a random frame of the clip, in its state;
         commands (VelocityCommand, None): ranges of the ``velocity`` task (default vx ∈ [0.2, 2],
             ωz ∈ [−1.5, 1.5], resampled every 5 s); reference tasks take the clip's command;
+        gait_switch_interval (float, None): ``gaits`` task only: seconds between gait switches
+            within an episode (to learn transitions); None: a world's gait is drawn at reset only;
         pd_law (str, "python"): how the PD + prior law runs at each substep: in Python from each
             substep's state (explicit, as APEX's simulator) or as MuJoCo affine actuators (faster; its
             damping term is integrated implicitly under implicitfast, see ``PDControl``);
@@ -145,6 +152,7 @@ class UnitreeGo2(LocoEnv):
         reference_state_init: bool = True,
         commands: VelocityCommand | None = None,
         pd_law: str = "python",
+        gait_switch_interval: float | None = None,
         **kwargs,
     ) -> None:
         spec = get_robot("go2")
@@ -154,7 +162,22 @@ class UnitreeGo2(LocoEnv):
         go2_task = GO2_TASKS.get(task)
         reference = None
         hooks = []
-        if go2_task.clip is not None:
+        if gait_switch_interval is not None and not go2_task.gaits:
+            raise ValueError(f"gait_switch_interval needs a task of several gaits, not {task!r}")
+        if go2_task.gaits:
+            from mushroom_loco.robots.go2.reference import reference_clip  # loads datasets: import late
+
+            clips = [(name, reference_clip(name)) for name in go2_task.gaits]
+            # the authors' multi-skill code observes one constant phase per skill, so a held φ is
+            # exactly what training showed
+            reference = MultiGaitReference(
+                clips,
+                rsi=reference_state_init,
+                switch_interval=gait_switch_interval,
+                observed_phase="midpoint",
+            )
+            hooks.append(reference)
+        elif go2_task.clip is not None:
             from mushroom_loco.robots.go2.reference import reference_clip  # loads datasets: import late
 
             reference = ReferenceMotion(reference_clip(go2_task.clip), rsi=reference_state_init)

@@ -1,4 +1,5 @@
-"""Seed-averaged curves: mean and 95 % Student-t interval over seeds, one figure per grid axis."""
+"""Seed-averaged curves: mean and 95 % Student-t interval over seeds, against epochs or samples;
+one figure per grid axis, or one per column with a panel per value of an axis (e.g. per gait)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from mushroom_loco.plotting.results import ResultsError, grid_axes, load_results
+from mushroom_loco.plotting.results import Results, ResultsError, as_results, grid_axes, ordered, split_by
 from mushroom_loco.utils.files import atomic_path
 
 
@@ -18,9 +19,11 @@ def seed_average(runs: list[dict[str, np.ndarray]], column: str, x: str = "epoch
     """
     if not runs:
         raise ResultsError("no runs to average")
-    missing = [i for i, run in enumerate(runs) if column not in run]
+    missing = [i for i, run in enumerate(runs) if column not in run or x not in run]
     if missing:
-        raise ResultsError(f"column {column!r} missing in {len(missing)} run(s); have {sorted(runs[0])}")
+        raise ResultsError(
+            f"column {column!r} or {x!r} missing in {len(missing)} run(s); have {sorted(runs[missing[0]])}"
+        )
     n_epochs = min(len(run[column]) for run in runs)
     values = np.stack([run[column][:n_epochs] for run in runs])
     mean = values.mean(axis=0)
@@ -31,34 +34,78 @@ def seed_average(runs: list[dict[str, np.ndarray]], column: str, x: str = "epoch
     return runs[0][x][:n_epochs], mean, mean - half, mean + half
 
 
-def plot_grid_curves(folder: str | Path, out_dir: str | Path, column: str = "R_deterministic") -> list[Path]:
-    """One PNG per grid axis (plus one over all configurations) of ``column`` against epochs."""
+def _pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    results = load_results(folder)
-    out_dir = Path(out_dir)
+    return plt
+
+
+def _draw(ax, lines: dict[str, list[dict[str, np.ndarray]]], column: str, x: str) -> None:
+    """One mean line with its 95 % band per entry of ``lines``."""
+    for label, runs in lines.items():
+        xs, mean, low, high = seed_average(runs, column, x)
+        ax.plot(xs, mean, label=f"{label} (n={len(runs)})")
+        ax.fill_between(xs, low, high, alpha=0.25)
+    ax.set_xlabel(x.replace("_", " "))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100)
+    _pyplot().close(fig)
+    return path
+
+
+def plot_grid_curves(
+    folder: str | Path | Results, out_dir: str | Path, column: str = "R_deterministic", x: str = "epoch"
+) -> list[Path]:
+    """One PNG per grid axis (plus one over all configurations) of ``column`` against ``x``."""
+    plt = _pyplot()
+    results = as_results(folder)
     groups = {"configuration": {config: [config] for config in results}}
     groups.update(grid_axes(list(results)))
     written = []
     for axis, values in groups.items():
         fig, ax = plt.subplots(figsize=(6.5, 4))
-        for value, configs in sorted(values.items()):
-            runs = [run for config in configs for run in results[config].values()]
-            x, mean, low, high = seed_average(runs, column)
-            ax.plot(x, mean, label=f"{value} (n={len(runs)})")
-            ax.fill_between(x, low, high, alpha=0.25)
-        ax.set_xlabel("epoch")
+        lines = {
+            value: [run for config in configs for run in results[config].values()]
+            for value, configs in sorted(values.items())
+        }
+        _draw(ax, lines, column, x)
         ax.set_ylabel(column)
         ax.set_title(f"{column} by {axis} (mean, 95 % CI over seeds)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        path = out_dir / f"{column}_by_{axis}.png"
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=100)
-        plt.close(fig)
-        written.append(path)
+        written.append(_save(fig, Path(out_dir) / f"{column}_by_{axis}.png"))
+    return written
+
+
+def plot_panel_curves(
+    folder: str | Path | Results,
+    out_dir: str | Path,
+    columns: tuple[str, ...],
+    x: str = "env_steps",
+    panel: str = "gait",
+    line: str | None = "method",
+    order: tuple[str, ...] = (),
+) -> list[Path]:
+    """One PNG per column, ``<column>_by_<panel>.png``: a panel per value of the axis ``panel``
+    (in ``order`` first), a line per configuration in it (labelled by ``line`` and whatever else
+    varies), so methods compare within a gait and no two configurations are pooled."""
+    plt = _pyplot()
+    groups = split_by(as_results(folder), panel, first=line)
+    panels = ordered({value for _, value in groups}, order)
+    written = []
+    for column in columns:
+        fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 3.6), squeeze=False, sharey=True)
+        for ax, value in zip(axes[0], panels):
+            _draw(ax, {label: runs for (label, v), runs in sorted(groups.items()) if v == value}, column, x)
+            ax.set_title(f"{panel} {value}")
+        axes[0, 0].set_ylabel(column)
+        fig.suptitle(f"{column} (mean, 95 % CI over seeds)")
+        written.append(_save(fig, Path(out_dir) / f"{column}_by_{panel}.png"))
     return written

@@ -1,0 +1,87 @@
+"""The APEX study on the Unitree Go2 (seed 000: Table 2 and appendix A.6) over 5 seeds.
+
+    python launchers/apex_go2/launcher.py --grid table2 --local --n_parallel 2   # joblib here
+    python launchers/apex_go2/launcher.py --grid all                             # write + sbatch SLURM
+    python launchers/apex_go2/launcher.py --grid all --test                      # write, submit nothing
+    python launchers/apex_go2/launcher.py --grid table2 --quick --local --seeds 1
+    python launchers/apex_go2/launcher.py --grid table2 --local --only gait=trot --no-timestamp
+
+Grids: ``table2`` the gaits trot, pace, pronk, canter × APEX, motion imitation (no prior) and the
+single-critic ablation (A.6); ``schedules`` the action prior's decay (exponential, cosine,
+discrete; APEX, trot); ``multi_gait`` the task ``UnitreeGo2.gaits`` × APEX and motion imitation.
+
+Schedule: the default is our CPU budget, not the paper's 1 k iterations × 4096 worlds: 60 epochs ×
+25 PPO iterations × 64 worlds × 64 steps (6.1 M samples, 25-45 min per run on one core; every
+epoch ends with a 16-world × 500-step evaluation, prior off). ``--quick`` is a smoke run (2 epochs
+× 2 iterations × 8 worlds × 16 steps, evaluation 4 worlds × 50 steps).
+
+Results: ``<base-dir>/apex_go2_<grid>[_<timestamp>]/grid___<grid>/gait___<gait>/method___<method>/
+<seed>/`` (``schedules`` adds ``prior_kind___<kind>`` after the gait); ``--no-timestamp`` reuses the
+folder, so a relaunch resumes. Plots and the Table 2-style tables:
+``python -m mushroom_loco.plotting <base-dir>/apex_go2_table2/grid___table2``.
+"""
+
+from __future__ import annotations
+
+import sys
+from functools import partial
+from itertools import product
+from pathlib import Path
+
+if not __package__:  # run as a file: make the repository's ``launchers`` package importable
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+
+from launchers.common import Study  # noqa: E402
+from launchers.common import build_launcher as build_study_launcher  # noqa: E402
+from launchers.common import main as study_main  # noqa: E402
+from mushroom_loco.registry import Registry  # noqa: E402
+
+EXPERIMENT_MODULE = "mushroom_loco.experiments.apex"
+GAITS = ("trot", "pace", "pronk", "canter")
+METHODS = ("apex", "motion_imitation", "single_critic")
+PRIOR_KINDS = ("exponential", "cosine", "discrete")
+FULL = dict(
+    n_epochs=60, n_iterations_per_epoch=25, n_envs=64, n_steps_per_env=64, n_eval_envs=16, n_eval_steps=500
+)
+QUICK = dict(
+    n_epochs=2, n_iterations_per_epoch=2, n_envs=8, n_steps_per_env=16, n_eval_envs=4, n_eval_steps=50
+)
+
+# grid name -> its configurations; ``method__`` and ``prior_kind__`` are experiment arguments,
+# ``gait__`` only a label (the gait is in env_name)
+GRIDS: Registry[list[dict]] = Registry("grid")
+GRIDS.register(
+    "table2",
+    [dict(gait__=g, method__=m, env_name=f"UnitreeGo2.{g}") for g, m in product(GAITS, METHODS)],
+)
+GRIDS.register(
+    "schedules",
+    [dict(gait__="trot", prior_kind__=k, method__="apex", env_name="UnitreeGo2.trot") for k in PRIOR_KINDS],
+)
+GRIDS.register(
+    "multi_gait",
+    [dict(gait__="gaits", method__=m, env_name="UnitreeGo2.gaits") for m in ("apex", "motion_imitation")],
+)
+
+# one core per run: physics and torch run single-threaded (the experiment's defaults)
+STUDY = Study(
+    name="apex_go2",
+    module=EXPERIMENT_MODULE,
+    grids=GRIDS,
+    full=FULL,
+    quick=QUICK,
+    n_cores=1,
+    cores_per_experiment=True,
+    memory_per_core=4000,
+    hours=4,
+)
+
+
+# the study's API: grid(name), build_launcher(grid_name, quick, base_dir, n_seeds, ...), main()
+grid = STUDY.grid
+build_launcher = partial(build_study_launcher, STUDY)
+main = partial(study_main, STUDY, __doc__)
+
+
+if __name__ == "__main__":
+    main()

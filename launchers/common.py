@@ -1,0 +1,171 @@
+"""What the study launchers share: a study is its grids and schedules; building the
+experiment_launcher ``Launcher`` from them and the command line are the same for every study.
+
+Every configuration gets ``grid__=<grid>``; experiment_launcher turns each ``key__`` into a result
+sub-folder ``key___<value>`` and passes the value on as ``--key`` (an experiment argument, or a
+label that is only recorded), so runs land in
+``<base_dir>/<study>_<grid>[_<timestamp>]/grid___<grid>/<key>___<value>/.../<seed>/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from experiment_launcher import Launcher
+
+from mushroom_loco.registry import Registry
+
+
+@dataclass(frozen=True)
+class Study:
+    """One study's grids and schedules, and the SLURM resources of one job.
+
+    n_cores: cores per job, or per experiment when ``cores_per_experiment`` (a job then asks
+    for ``n_cores`` × experiments in parallel).
+    """
+
+    name: str
+    module: str
+    grids: Registry[list[dict]]
+    full: dict
+    quick: dict
+    n_cores: int = 1
+    cores_per_experiment: bool = False
+    memory_per_core: int = 3000
+    days: int = 0
+    hours: int = 24
+
+    def grid(self, name: str) -> list[dict]:
+        """Configurations of one grid (fresh copies, so callers may change them)."""
+        return [dict(config) for config in self.grids.get(name)]
+
+    def grid_names(self, name: str) -> tuple[str, ...]:
+        """``all`` or one grid; an unknown name raises, listing the grids."""
+        if name == "all":
+            return self.grids.names()
+        self.grids.get(name)
+        return (name,)
+
+
+def select(configs: list[dict], only: dict[str, str] | None) -> list[dict]:
+    """The configurations whose keys (``method`` matches ``method__`` too) equal every value of
+    ``only``; so one machine can run a slice of a grid without a grid of its own."""
+    if not only:
+        return configs
+    names = {key.removesuffix("__") for config in configs for key in config}
+    unknown = sorted(set(only) - names)
+    if unknown:
+        raise ValueError(f"--only {unknown}: no such key; configurations have {sorted(names)}")
+
+    def value(config: dict, key: str) -> str | None:
+        found = config.get(f"{key}__", config.get(key))
+        return None if found is None else str(found)
+
+    chosen = [c for c in configs if all(value(c, k) == v for k, v in only.items())]
+    if not chosen:
+        raise ValueError(f"--only {only} matches no configuration")
+    return chosen
+
+
+def build_launcher(
+    study: Study,
+    grid_name: str,
+    quick: bool,
+    base_dir: str = "./logs",
+    n_seeds: int = 5,
+    n_exps_in_parallel: int = 1,
+    use_timestamp: bool = True,
+    only: dict[str, str] | None = None,
+) -> Launcher:
+    """A Launcher with every configuration of ``grid_name`` (or ``all``) on the full or quick schedule.
+
+    Without a timestamp the experiment folder is reused, so a second launch resumes (unfinished
+    runs continue from their checkpoints, finished ones return at once).
+    """
+    schedule = study.quick if quick else study.full
+    experiments = [
+        dict(grid__=name, **config, **schedule)
+        for name in study.grid_names(grid_name)
+        for config in study.grid(name)
+    ]
+    experiments = select(experiments, only)
+    cores = study.n_cores * (n_exps_in_parallel if study.cores_per_experiment else 1)
+    launcher = Launcher(
+        exp_name=f"{study.name}_{grid_name}",
+        exp_file=study.module,
+        n_seeds=n_seeds,
+        n_cores=cores,
+        memory_per_core=study.memory_per_core,
+        days=study.days,
+        hours=study.hours,
+        base_dir=base_dir,
+        n_exps_in_parallel=n_exps_in_parallel,
+        use_timestamp=use_timestamp,
+        # the flag also makes the constructor refuse an existing experiment folder; a relaunch
+        # without a timestamp needs that folder, so the check (two configurations sharing one
+        # results folder, at run time) is switched back on after construction
+        check_results_directories=use_timestamp,
+    )
+    launcher._check_results_directories = True
+    for experiment in experiments:
+        launcher.add_experiment(**experiment)
+    return launcher
+
+
+def parse_only(pairs: Sequence[str] | None) -> dict[str, str]:
+    only = {}
+    for pair in pairs or ():
+        key, sep, value = pair.partition("=")
+        if not sep or not key:
+            raise ValueError(f"--only expects key=value, got {pair!r}")
+        only[key.removesuffix("__")] = value
+    return only
+
+
+def parser(study: Study, description: str) -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        description=description, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--grid", default="all", help=f"{', '.join(study.grids.names())} or all")
+    parser.add_argument("--local", action="store_true", help="run with joblib here instead of SLURM")
+    parser.add_argument("--test", action="store_true", help="build the grid and scripts, run/submit nothing")
+    parser.add_argument("--quick", action="store_true", help="short schedule for a smoke run")
+    parser.add_argument("--base-dir", default="./logs")
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument(
+        "--parallel", "--n_parallel", type=int, default=1, help="experiments at once (joblib / per SLURM job)"
+    )
+    parser.add_argument(
+        "--no-timestamp",
+        action="store_true",
+        help="reuse <base-dir>/<study>_<grid> (a relaunch resumes unfinished runs, skips finished ones)",
+    )
+    parser.add_argument(
+        "--only",
+        action="append",
+        metavar="KEY=VALUE",
+        help="run only the configurations with this value, e.g. --only gait=trot --only method=apex",
+    )
+    return parser
+
+
+def main(study: Study, description: str, argv: Sequence[str] | None = None) -> None:
+    arguments = parser(study, description)
+    args = arguments.parse_args(argv)
+    try:
+        only = parse_only(args.only)
+    except ValueError as err:
+        arguments.error(str(err))
+    launcher = build_launcher(
+        study,
+        args.grid,
+        args.quick,
+        args.base_dir,
+        args.seeds,
+        args.parallel,
+        use_timestamp=not args.no_timestamp,
+        only=only,
+    )
+    launcher.run(local=args.local, test=args.test)

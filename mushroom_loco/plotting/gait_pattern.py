@@ -1,0 +1,253 @@
+"""Gait patterns of a multi-gait policy (APEX, seed 000, Figure 4): foot contacts over time while φ
+is held in each gait's interval, and contact statistics that let a reader check a gait by numbers.
+
+``gait_pattern`` rolls out the deterministic policy with the action prior off (deployment) once per
+held phase; ``plot_gait_pattern`` draws one panel per gait, a row per foot, a red dot per step the
+foot touches the ground; ``contact_statistics`` gives each foot's duty factor and which foot pairs
+move together (trot: the diagonal pairs, pace: the lateral pairs, pronk: all four feet, bound: the
+front and the rear pair); ``reference_contacts`` gives the same contacts for a reference clip.
+
+    python -m mushroom_loco.plotting.gait_pattern --agent logs/0/agent_best.pt \\
+        --env_name UnitreeGo2.gaits --out gait_pattern.png --n_steps 150
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from mushroom_loco.datasets import TrajectoryDataset
+from mushroom_loco.environments.multi_gait import MultiGaitReference
+from mushroom_loco.environments.state import StateLayout
+from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.view import StateView
+from mushroom_loco.robots import get_robot
+from mushroom_loco.utils.files import atomic_path
+
+# pairs of legs by how they are placed (the leg prefix of a foot name: F/R front or rear, R/L side)
+PAIR_KINDS = ("diagonal", "lateral", "front-rear")
+
+
+def multi_gait_reference(env: BatchedLocoEnv) -> MultiGaitReference:
+    """The env's ``MultiGaitReference`` hook, or a ValueError naming what to use instead."""
+    for hook in env.core.hooks:
+        if isinstance(hook, MultiGaitReference):
+            return hook
+    raise ValueError("the env has no MultiGaitReference hook; use a multi-gait task such as UnitreeGo2.gaits")
+
+
+def gait_pattern(
+    agent, env: BatchedLocoEnv, n_steps: int = 150, phases: Sequence[float] | None = None, world: int = 0
+) -> dict[str, np.ndarray]:
+    """Foot contacts (n, n_feet) of world ``world`` per gait, φ held at each value of ``phases``
+    (default: every interval's midpoint), the deterministic policy acting with the prior off.
+
+    Each gait starts a fresh episode (with RSI: at a random frame of that gait's clip). A rollout
+    ends early where the world falls or times out, so n ≤ ``n_steps`` (contacts after a fall say
+    nothing about a gait). The agent's ``deterministic`` flag, the prior weight and the held phase
+    are restored afterwards.
+    """
+    if n_steps < 1:
+        raise ValueError(f"gait_pattern needs n_steps >= 1, got {n_steps}")
+    if not 0 <= world < env.n_envs:
+        raise ValueError(f"world {world} out of range for an env of {env.n_envs} worlds")
+    reference = multi_gait_reference(env)
+    if phases is None:
+        phases = [reference.midpoint(k) for k in range(reference.n_gaits)]
+    names = [reference.names[reference.gait_of(phase)] for phase in phases]
+    if len(set(names)) != len(names):
+        raise ValueError(f"give one phase per gait; the phases {list(phases)} fall in the gaits {names}")
+    core = env.core
+    was_deterministic, was_held = agent.deterministic, reference.held
+    prior_weight = core.progress.action_prior_weight
+    env.set_training_progress(action_prior_weight=0.0)
+    agent.deterministic = True
+    patterns = {}
+    try:
+        for name, phase in zip(names, phases):
+            reference.hold_phase(phase)
+            obs = env.reset()
+            contacts = []
+            for _ in range(n_steps):
+                actions = np.asarray(agent.draw_action(obs)).reshape(env.n_envs, -1)
+                obs, _, absorbing, info = env.step(actions)
+                if absorbing[world]:
+                    break
+                contacts.append(core.view().foot_contacts[world].copy())
+                if info["timeout"][world]:
+                    break
+            patterns[name] = np.array(contacts, dtype=bool).reshape(-1, len(core.robot.foot_geoms))
+    finally:
+        reference.hold_phase(was_held)
+        agent.deterministic = was_deterministic
+        env.set_training_progress(action_prior_weight=prior_weight)
+    return patterns
+
+
+def plot_gait_pattern(
+    patterns: dict[str, np.ndarray],
+    foot_names: Sequence[str],
+    dt: float,
+    path: str | Path,
+    phases: dict[str, float] | None = None,
+) -> Path:
+    """One panel per gait (a row per foot, a red dot per step in contact), titled with the gait and,
+    if given, its held φ and the pairing ``contact_statistics`` finds."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if not patterns:
+        raise ValueError("plot_gait_pattern needs at least one gait pattern")
+    labels = [_leg(name) for name in foot_names]
+    longest = max(max(len(c) for c in patterns.values()), 1)  # one time axis: a short (fallen) run shows
+    fig, axes = plt.subplots(
+        len(patterns), 1, figsize=(8, 1.3 + 0.35 * len(labels) * len(patterns)), squeeze=False
+    )
+    for ax, (gait, contacts) in zip(axes[:, 0], patterns.items()):
+        contacts = np.asarray(contacts, dtype=bool)
+        steps, feet = np.nonzero(contacts)
+        ax.scatter(steps * dt, feet, s=14, color="red", marker="o")
+        ax.set_yticks(range(len(labels)), labels)
+        ax.set_ylim(len(labels) - 0.5, -0.5)
+        ax.set_xlim(-dt, longest * dt)
+        title = gait if phases is None or gait not in phases else f"{gait} (φ = {phases[gait]:.3f})"
+        if len(contacts):
+            title += f" — pairing: {contact_statistics(contacts, foot_names).pairing}"
+        ax.set_title(title, fontsize=10)
+        ax.grid(axis="x", alpha=0.3)
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    return Path(path)
+
+
+@dataclass(frozen=True)
+class GaitStatistics:
+    """``duty``: fraction of steps each foot is in contact; ``correlation``: Pearson correlation of
+    two feet's contact signals (+1 together, −1 alternating, NaN if a foot never changes);
+    ``in_phase``: the pairs correlated above the threshold; ``pairing``: "diagonal" (trot),
+    "lateral" (pace), "front-rear" (bound), "all" (pronk), "none" or "mixed"."""
+
+    duty: dict[str, float]
+    correlation: dict[tuple[str, str], float]
+    in_phase: tuple[tuple[str, str], ...]
+    pairing: str
+
+
+def contact_statistics(
+    contacts: np.ndarray, foot_names: Sequence[str], in_phase_threshold: float = 0.3
+) -> GaitStatistics:
+    """Duty factors and pairings of (T, n_feet) boolean contacts. Feet are named by their leg
+    prefix (``FR_foot`` → FR: front right); the pairing label needs four such feet."""
+    contacts = np.asarray(contacts, dtype=bool)
+    legs = [_leg(name) for name in foot_names]
+    if contacts.ndim != 2 or contacts.shape[1] != len(legs) or len(contacts) == 0:
+        raise ValueError(
+            f"expected (T > 0, {len(legs)}) contacts for feet {legs}, got shape {contacts.shape}"
+        )
+    signals = contacts.astype(float)
+    correlation = {}
+    for i, j in itertools.combinations(range(len(legs)), 2):
+        a, b = signals[:, i] - signals[:, i].mean(), signals[:, j] - signals[:, j].mean()
+        norm = np.sqrt((a @ a) * (b @ b))
+        correlation[(legs[i], legs[j])] = float(a @ b / norm) if norm > 0 else float("nan")
+    in_phase = tuple(pair for pair, c in correlation.items() if c > in_phase_threshold)
+    return GaitStatistics(
+        duty={leg: float(d) for leg, d in zip(legs, signals.mean(axis=0))},
+        correlation=correlation,
+        in_phase=in_phase,
+        pairing=_pairing(legs, set(in_phase)),
+    )
+
+
+def reference_contacts(clip: TrajectoryDataset, margin: float = 0.01) -> np.ndarray:
+    """(T, n_feet) contacts of a reference clip: its ``contacts`` field if it has one, else a foot
+    whose site (forward kinematics of qpos) is below foot radius + ``margin`` (m). FK rather than
+    ``feet_pos``: the APEX clips' feet_pos are the retargeting's targets, off the joints' FK by the
+    IK residual, and the FK feet are what the imitation foot term compares against."""
+    if clip.contacts is not None:
+        return np.asarray(clip.contacts, dtype=bool)
+    robot = get_robot(clip.robot)
+    model = mujoco.MjModel.from_xml_path(str(robot.mjcf_path))
+    view = StateView(StateLayout.from_model(model, robot), robot, model, clip.qpos, clip.qvel)
+    radius = robot.legs.foot_radius if robot.legs is not None else 0.0
+    return view.site_positions(robot.feet)[..., 2] < radius + margin
+
+
+def _leg(foot_name: str) -> str:
+    return foot_name.split("_")[0]
+
+
+def _pair_kind(a: str, b: str) -> str | None:
+    if len(a) != 2 or len(b) != 2 or not {a[0], b[0]} <= {"F", "R"} or not {a[1], b[1]} <= {"L", "R"}:
+        return None
+    if a[0] != b[0] and a[1] != b[1]:
+        return "diagonal"
+    return "lateral" if a[1] == b[1] else "front-rear"
+
+
+def _pairing(legs: list[str], in_phase: set[tuple[str, str]]) -> str:
+    pairs = list(itertools.combinations(legs, 2))
+    if not in_phase:
+        return "none"
+    if len(in_phase) == len(pairs):
+        return "all"
+    kinds = {pair: _pair_kind(*pair) for pair in pairs}
+    if len(legs) == 4 and None not in kinds.values():
+        for kind in PAIR_KINDS:
+            if in_phase == {pair for pair, k in kinds.items() if k == kind}:
+                return kind
+    return "mixed"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--agent", type=Path, required=True, help="a BatchedPPO checkpoint (agent_best.pt)")
+    parser.add_argument("--env_name", default="UnitreeGo2.gaits")
+    parser.add_argument("--out", type=Path, default=Path("gait_pattern.png"))
+    parser.add_argument("--n_steps", type=int, default=150)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--pd_law", default="python", help="the PD law the agent was trained with")
+    args = parser.parse_args(argv)
+    from mushroom_loco.algorithms.ppo import BatchedPPO  # torch: only when plotting a policy
+
+    agent = BatchedPPO.load(args.agent)
+    env = BatchedLocoEnv(
+        args.env_name, 1, seed=args.seed, n_threads=1, pushes=False, randomization=None, pd_law=args.pd_law
+    )
+    try:
+        reference = multi_gait_reference(env)
+        patterns = gait_pattern(agent, env, args.n_steps)
+    except ValueError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    phases = {name: reference.midpoint(name) for name in patterns}
+    feet = env.core.robot.foot_geoms
+    plot_gait_pattern(patterns, feet, env.info.dt, args.out, phases)
+    for name, contacts in patterns.items():
+        if len(contacts) == 0:
+            print(f"{name}: fell at once")
+            continue
+        stats = contact_statistics(contacts, feet)
+        duty = ", ".join(f"{leg} {d:.2f}" for leg, d in stats.duty.items())
+        print(f"{name} (φ = {phases[name]:.3f}, {len(contacts)} steps): pairing {stats.pairing}; duty {duty}")
+    print("wrote", args.out)
+    env.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
