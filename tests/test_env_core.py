@@ -99,11 +99,27 @@ def test_pd_law_with_action_prior_is_pd_plus_the_prior_torque():
     law.prior_targets[:] = robot.default_qpos[7:] - 0.2
     law.begin_step(action, np.arange(2))
     expected = np.clip(
-        pd + 0.7 * kp * (robot.default_qpos[7:] - 0.2 - q),
+        pd + 0.7 * (kp * (robot.default_qpos[7:] - 0.2 - q) - kd * qd),  # the prior is damped too
         -np.asarray(robot.torque_limits),
         np.asarray(robot.torque_limits),
     )
     np.testing.assert_allclose(law.substep_torques(np.arange(2), q, qd, np.zeros(2)), expected)
+
+
+def test_pd_action_clip_bounds_the_targets():
+    from mushroom_loco.robots import get_robot
+
+    robot = get_robot("go2")
+    boxed, wide = PDControl(robot), PDControl(robot, action_clip=100.0)
+    for law in (boxed, wide):
+        law.bind(1)
+        law.begin_step(np.full((1, 12), 4.0), np.arange(1))
+    np.testing.assert_allclose(boxed.targets - boxed.default_pose, 0.25)  # the thesis's [-1, 1]
+    np.testing.assert_allclose(wide.targets - wide.default_pose, 1.0)  # legged_gym: 4 units pass
+    with pytest.raises(ValueError, match="action_clip"):
+        PDControl(robot, action_clip=0.0)
+    env = LocoEnv.make("UnitreeGo2.trot")
+    assert env.info.action_space.high[0] == 100.0 and env.control.action_clip == 100.0
 
 
 def test_unitree_a1_runs_under_the_substep_pd_law():

@@ -26,6 +26,17 @@ def test_tasks_are_registered_with_the_apex_timing():
     np.testing.assert_allclose(env.control.default_pose, APEX_DEFAULT_POSE)
 
 
+def test_reward_weights_are_per_second_as_legged_gym():
+    from mushroom_loco.environments.unitree_go2 import reward_groups
+
+    env = LocoEnv.make("UnitreeGo2.trot")
+    paper = reward_groups("paper", env.reference)
+    assert env.core.reward.groups["task"]["lin_vel_tracking"] == pytest.approx(
+        paper["task"]["lin_vel_tracking"] * 0.02
+    )
+    assert env.core.reward.groups["imitation"]["imitation_joint_angles"] == pytest.approx(1.5 * 0.02)
+
+
 def test_observation_dimensions_and_order():
     env = LocoEnv.make("UnitreeGo2.velocity", seed=0, **QUIET)
     assert env.observation.parts == ("projected_gravity", "goal", "joint_pos_rel", "joint_vel", "last_action")

@@ -107,9 +107,10 @@ class LocoEnv(Environment):
         if "goal" in self.observation.slices:
             obs_low[self.observation.slices["goal"]] = goal.low
             obs_high[self.observation.slices["goal"]] = goal.high
+        action_bound = getattr(control, "action_clip", 1.0)  # what the control mode accepts
         mdp_info = MDPInfo(
             Box(obs_low, obs_high),
-            Box(-np.ones(robot.n_joints), np.ones(robot.n_joints)),
+            Box(-action_bound * np.ones(robot.n_joints), action_bound * np.ones(robot.n_joints)),
             gamma,
             horizon,
             dt=timestep * n_substeps,

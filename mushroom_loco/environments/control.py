@@ -124,17 +124,28 @@ class PDControl(ControlMode):
         robot (RobotSpec): gains, torque limits, default pose q0;
         action_scale (float, 0.25): s, rad per unit action;
         default_pose (tuple, None): q0 if not the spec's standing pose;
-        law (str, "python"): "python" or "actuator", see above.
+        law (str, "python"): "python" or "actuator", see above;
+        action_clip (float, 1.0): actions are clipped to ±action_clip before scaling (1: the
+            thesis's box; legged_gym, on which APEX runs, clips at 100, i.e. not at all in practice:
+            its reference gaits need targets up to ~1.2 rad, ~5 units of 0.25 rad, from q0).
     """
 
     name = "pd"
 
     def __init__(
-        self, robot: RobotSpec, action_scale: float = 0.25, default_pose=None, law: str = "python"
+        self,
+        robot: RobotSpec,
+        action_scale: float = 0.25,
+        default_pose=None,
+        law: str = "python",
+        action_clip: float = 1.0,
     ) -> None:
         if law not in ("actuator", "python"):
             raise ValueError(f"PDControl law must be 'actuator' or 'python', got {law!r}")
+        if not action_clip > 0:
+            raise ValueError(f"PDControl action_clip must be > 0, got {action_clip}")
         self.law = law
+        self.action_clip = float(action_clip)
         self.per_substep = law == "python"
         self._robot = robot
         self.action_scale = action_scale
@@ -190,7 +201,8 @@ class PDControl(ControlMode):
         """Targets q0 + s·clip(a) of worlds ``ids`` for the coming control step, and the law folded
         into τ = A − B·q − C·q̇ (A = m·kp·(target + δ + w·q_ref), B = m·kp·(1 + w), C = m·kd·(1 + w)) so that
         each substep costs three products."""
-        self.targets[ids] = self.default_pose + self.action_scale * np.clip(action, -1.0, 1.0)
+        clip = self.action_clip
+        self.targets[ids] = self.default_pose + self.action_scale * np.clip(action, -clip, clip)
         kp, strength, w = self.kp[ids], self.motor_strengths[ids], self.prior_weight
         self._a[ids] = (
             strength * kp * (self.targets[ids] + self.motor_offsets[ids] + w * self.prior_targets[ids])

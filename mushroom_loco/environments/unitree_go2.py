@@ -40,6 +40,8 @@ APEX_DEFAULT_POSE = (-0.1, 0.8, -1.5, 0.1, 0.8, -1.5, -0.1, 1.0, -1.5, 0.1, 1.0,
 GO2_FALL_LIMITS = FallLimits(max_roll=0.8, max_pitch=0.8, min_base_height=0.1)
 GO2_FALL_BODIES = ("base", "FR_thigh", "FL_thigh", "RR_thigh", "RL_thigh")
 
+# legged_gym's clip_actions: actions reach the PD law unclipped in practice
+LEGGED_GYM_ACTION_CLIP = 100.0
 # Observation scales of the APEX authors' code (legged_gym): lin vel 2.0, ang vel 0.25, joint vel 0.05;
 # commands scaled as (lin, lin, ang).
 POLICY_TERMS = ("projected_gravity", "goal", "joint_pos_rel", "joint_vel", "last_action")
@@ -80,6 +82,19 @@ def standing_height(robot: RobotSpec) -> float:
     mujoco.mj_kinematics(model, data)
     feet = [model.site(name).id for name in robot.feet]
     return float(robot.legs.foot_radius - data.site_xpos[feet, 2].min())
+
+
+def scaled_by(groups: dict[str, dict], factor: float) -> dict[str, dict]:
+    """Every weight × ``factor``: legged_gym, on which APEX runs, multiplies each reward scale by the
+    control step dt, so Table 4's weights are per second; returns, values and PPO's value clip
+    (0.2) then keep the authors' scale."""
+    scaled = {}
+    for group, terms in groups.items():
+        scaled[group] = {
+            name: (spec[0] * factor, spec[1]) if isinstance(spec, tuple) else spec * factor
+            for name, spec in terms.items()
+        }
+    return scaled
 
 
 def reward_groups(weights: str, reference: ReferenceMotion | None) -> dict[str, dict]:
@@ -194,13 +209,14 @@ class UnitreeGo2(LocoEnv):
         kwargs.setdefault("timestep", 0.005)
         kwargs.setdefault("n_substeps", 4)
         kwargs.setdefault("horizon", 1000)
+        control_dt = kwargs["timestep"] * kwargs["n_substeps"]
         super().__init__(
             robot=robot,
-            control=PDControl(robot, action_scale=0.25, law=pd_law),
+            control=PDControl(robot, action_scale=0.25, law=pd_law, action_clip=LEGGED_GYM_ACTION_CLIP),
             goal=commands if commands is not None else VelocityCommand(),
             fall_limits=GO2_FALL_LIMITS,
             initial_state=DefaultPose(robot.default_qpos, robot.nv),
-            reward=Reward(groups=reward_groups(reward_weights, reference)),
+            reward=Reward(groups=scaled_by(reward_groups(reward_weights, reference), control_dt)),
             observation_parts=policy,
             observation_groups={"critic": critic},
             observation_scales={
