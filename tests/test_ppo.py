@@ -280,6 +280,12 @@ def test_runner_on_go2_trot_with_two_critics_and_the_critic_group():
     agent.deterministic = True
     dataset = Core(agent, single).evaluate(n_steps=5)
     assert len(dataset) == 5
+    # and on the batched env through VectorCore (one batched policy call per step)
+    from mushroom_loco.algorithms.vector_core import VectorCore
+
+    env = BatchedLocoEnv("UnitreeGo2.trot", 2, seed=0, n_threads=1)
+    episodes = VectorCore(agent, env).evaluate(n_episodes=2)
+    assert sum(step[-1] for step in episodes) == 2
 
 
 def test_action_prior_schedules_match_the_paper_at_the_same_fraction_of_training():
