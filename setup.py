@@ -37,5 +37,9 @@ setup(
         "imageio-ffmpeg>=0.5",
         "tensorboardX>=2.6",
     ],
-    extras_require={"dev": ["pytest>=8", "ruff>=0.5"]},
+    extras_require={
+        # Gymnasium adapters (mushroom_loco.adapters); Stable-Baselines3 only for its smoke test
+        "gymnasium": ["gymnasium>=1.0"],
+        "dev": ["pytest>=8", "ruff>=0.5", "gymnasium>=1.0", "stable-baselines3>=2.3", "build>=1.2"],
+    },
 )
