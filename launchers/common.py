@@ -10,6 +10,8 @@ label that is only recorded), so runs land in
 from __future__ import annotations
 
 import argparse
+import shlex
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -49,6 +51,25 @@ class Study:
         return (name,)
 
 
+class StudyLauncher(Launcher):
+    """experiment_launcher's ``Launcher`` whose SLURM scripts call ``python`` — the interpreter that
+    built the grid (this venv's, with our packages) — instead of whatever ``python3`` a cluster node
+    finds first on its PATH."""
+
+    def __init__(self, *args, python: str = sys.executable, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.python = python
+
+    def generate_slurm(self, command_line_args_list=None) -> str:
+        script = super().generate_slurm(command_line_args_list)
+        lines = script.splitlines(keepends=True)
+        for i, line in enumerate(lines):
+            words = line.split()
+            if len(words) >= 2 and words[0] in ("python", "python3") and words[1] == self._exp_file_path:
+                lines[i] = f"{shlex.quote(self.python)} {' '.join(words[1:])}\n"
+        return "".join(lines)
+
+
 def select(configs: list[dict], only: dict[str, str] | None) -> list[dict]:
     """The configurations whose keys (``method`` matches ``method__`` too) equal every value of
     ``only``; so one machine can run a slice of a grid without a grid of its own."""
@@ -78,11 +99,13 @@ def build_launcher(
     n_exps_in_parallel: int = 1,
     use_timestamp: bool = True,
     only: dict[str, str] | None = None,
+    python: str = sys.executable,
 ) -> Launcher:
     """A Launcher with every configuration of ``grid_name`` (or ``all``) on the full or quick schedule.
 
     Without a timestamp the experiment folder is reused, so a second launch resumes (unfinished
-    runs continue from their checkpoints, finished ones return at once).
+    runs continue from their checkpoints, finished ones return at once). ``python``: the interpreter
+    the SLURM scripts call (default: this one).
     """
     schedule = study.quick if quick else study.full
     experiments = [
@@ -92,7 +115,8 @@ def build_launcher(
     ]
     experiments = select(experiments, only)
     cores = study.n_cores * (n_exps_in_parallel if study.cores_per_experiment else 1)
-    launcher = Launcher(
+    launcher = StudyLauncher(
+        python=python,
         exp_name=f"{study.name}_{grid_name}",
         exp_file=study.module,
         n_seeds=n_seeds,
@@ -143,6 +167,11 @@ def parser(study: Study, description: str) -> argparse.ArgumentParser:
         help="reuse <base-dir>/<study>_<grid> (a relaunch resumes unfinished runs, skips finished ones)",
     )
     parser.add_argument(
+        "--python",
+        default=sys.executable,
+        help="interpreter the SLURM scripts call (default: the one running this launcher)",
+    )
+    parser.add_argument(
         "--only",
         action="append",
         metavar="KEY=VALUE",
@@ -167,5 +196,6 @@ def main(study: Study, description: str, argv: Sequence[str] | None = None) -> N
         args.parallel,
         use_timestamp=not args.no_timestamp,
         only=only,
+        python=args.python,
     )
     launcher.run(local=args.local, test=args.test)

@@ -3,6 +3,7 @@ Table 2-style tables and panel curves from results folders with known values."""
 
 import importlib.util
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -59,6 +60,19 @@ def test_test_mode_writes_a_slurm_script_per_run_and_submits_nothing(
     assert all(f"--seed {s}" in text for s in range(5))
     for piece in expected:
         assert piece in text, piece
+    # the scripts call the interpreter that built the grid, not the node's python3
+    calls = [line for line in text.splitlines() if "mushroom_loco/experiments/apex.py" in line]
+    assert calls and all(line.startswith(f"{sys.executable} ") for line in calls)
+    assert "python3 " not in text
+
+
+def test_a_chosen_interpreter_goes_into_the_scripts(tmp_path, capsys):
+    launcher = load_launcher().build_launcher(
+        "multi_gait", quick=True, base_dir=str(tmp_path), use_timestamp=False, python="/opt/env/bin/python"
+    )
+    launcher.run(local=False, test=True)
+    text = "\n".join(p.read_text() for p in (tmp_path / "apex_go2_multi_gait" / "slurm_files").glob("*.sh"))
+    assert text.count("/opt/env/bin/python /") == 2 * 5
 
 
 def test_parallel_jobs_ask_for_a_core_per_run_and_only_selects_a_slice(tmp_path, capsys):
