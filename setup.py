@@ -1,19 +1,29 @@
 """mushroom_loco: imitation learning of legged locomotion in MuJoCo, on top of mushroom-rl."""
 
+import re
 from pathlib import Path
 
 from setuptools import find_packages, setup
 
+HERE = Path(__file__).parent
+# one source for the version: mushroom_loco/__init__.py
+VERSION = re.search(r'^__version__ = "([^"]+)"', (HERE / "mushroom_loco" / "__init__.py").read_text(), re.M)[
+    1
+]
+
 setup(
     name="mushroom_loco",
-    version="0.1.0",
+    version=VERSION,
+    license="MIT",
+    license_files=["LICENSE"],
     description="Imitation learning of legged locomotion (Unitree A1, Go2, G1) in MuJoCo on mushroom-rl",
-    long_description=Path(__file__).with_name("README.md").read_text(encoding="utf-8"),
+    long_description=(HERE / "README.md").read_text(encoding="utf-8"),
     long_description_content_type="text/markdown",
     python_requires=">=3.10",
     packages=find_packages(include=["mushroom_loco", "mushroom_loco.*"]),
     package_data={
         "mushroom_loco": [
+            "py.typed",
             "robots/*/*.xml",
             # converted reference motions and their licence note (robots/go2/reference/README.md)
             "robots/*/reference/*.npz",
@@ -22,6 +32,7 @@ setup(
         ]
     },
     include_package_data=True,
+    entry_points={"console_scripts": ["mushroom-loco = mushroom_loco.cli.main:main"]},
     install_requires=[
         "mushroom-rl==1.10.1",  # 1.10.2 pins old torch and numpy exactly
         "mujoco>=3.2,<5",

@@ -4,30 +4,12 @@ with finite observations of the declared shape, and refuses NaN and wrong-shape 
 import numpy as np
 import pytest
 
-from mushroom_loco.environments import ENVIRONMENTS, ActionError, LocoEnv
+from mushroom_loco.environments import ENVIRONMENTS, ActionError, LocoEnv, environment_names
 from mushroom_loco.environments.control import CONTROL_MODES
-from mushroom_loco.environments.unitree_a1 import A1_TASKS, UnitreeA1
+from mushroom_loco.environments.unitree_a1 import A1_TASKS
 from mushroom_loco.environments.vector import BatchedLocoEnv
 
-
-def registered_env_names() -> list[str]:
-    """Every valid ``LocoEnv.make`` name. A class may list its own names with a classmethod
-    ``registered_names()``; otherwise the A1 (and subclasses) give ``<class>.<task>.<control>``
-    over ``A1_TASKS`` × ``CONTROL_MODES``, and any other class its bare name (``generate``'s defaults)."""
-    names = []
-    for class_name in ENVIRONMENTS.names():
-        env_cls = ENVIRONMENTS.get(class_name)
-        if callable(getattr(env_cls, "registered_names", None)):
-            names += list(env_cls.registered_names())
-        elif issubclass(env_cls, UnitreeA1):
-            controls = sorted(CONTROL_MODES)
-            names += [f"{class_name}.{task}.{control}" for task in A1_TASKS for control in controls]
-        else:
-            names.append(class_name)
-    return names
-
-
-NAMES = registered_env_names()
+NAMES = environment_names()
 
 
 def test_every_registered_class_and_every_a1_task_and_control_is_listed():

@@ -11,6 +11,27 @@ from mushroom_loco.environments.termination import FallCheck, FallLimits
 from mushroom_loco.environments.unitree_a1 import A1_TASKS, THESIS_FALL_LIMITS, UnitreeA1
 from mushroom_loco.environments.unitree_go2 import GO2_TASKS, UnitreeGo2
 
+
+def environment_names() -> list[str]:
+    """Every valid ``LocoEnv.make`` name. A class may list its own names with a classmethod
+    ``registered_names()``; otherwise the A1 (and subclasses) give ``<class>.<task>.<control>``
+    over ``A1_TASKS`` × ``CONTROL_MODES``, and any other class its bare name (``generate``'s defaults)."""
+    from mushroom_loco.environments.control import CONTROL_MODES
+
+    names = []
+    for class_name in ENVIRONMENTS.names():
+        env_cls = ENVIRONMENTS.get(class_name)
+        if callable(getattr(env_cls, "registered_names", None)):
+            names += list(env_cls.registered_names())
+        elif issubclass(env_cls, UnitreeA1):
+            names += [
+                f"{class_name}.{task}.{control}" for task in A1_TASKS for control in sorted(CONTROL_MODES)
+            ]
+        else:
+            names.append(class_name)
+    return names
+
+
 __all__ = [
     "A1_TASKS",
     "ActionError",
@@ -35,5 +56,6 @@ __all__ = [
     "UnitreeGo2",
     "UnknownEnvironmentError",
     "ellipse_speed",
+    "environment_names",
     "make_control",
 ]
