@@ -48,8 +48,9 @@ from pathlib import Path
 import numpy as np
 
 from mushroom_loco.datasets.format import FORMAT_VERSION, DatasetError, TrajectoryDataset
+from mushroom_loco.datasets.importers.motion_math import central_velocity, continuous_quaternions
 from mushroom_loco.datasets.io import save_dataset
-from mushroom_loco.datasets.validation import finite_difference_velocity, validate
+from mushroom_loco.datasets.validation import validate
 from mushroom_loco.robots import RobotSpec, get_robot
 from mushroom_loco.rotations import xyzw_to_wxyz
 
@@ -169,12 +170,12 @@ def load_apex_csv(
     rows = np.concatenate([np.arange(a, b) for a, b in kept])
     split_points = np.cumsum([0] + [b - a for a, b in kept]).astype(np.int64)
 
-    quat = _continuous_quaternions(
+    quat = continuous_quaternions(
         xyzw_to_wxyz(np.stack([columns[f"quat_{c}"] for c in "xyzw"], axis=1))[rows], split_points
     )
     joints = np.stack([columns[column] for column in _joint_columns(spec)], axis=1)[rows]
     qpos = np.concatenate([base_pos[rows], quat, joints], axis=1)
-    qvel = _central_velocity(qpos, split_points, FREQUENCY)
+    qvel = central_velocity(qpos, split_points, FREQUENCY)
 
     feet_order = [_apex_leg(site, spec) for site in spec.feet]
     offsets = np.stack(
@@ -237,34 +238,6 @@ def _apex_leg(site: str, spec: RobotSpec) -> int:
     if leg not in APEX_LEGS:
         raise DatasetError("robot", f"foot site {site!r} of robot {spec.name!r} is on none of {APEX_LEGS}")
     return APEX_LEGS.index(leg)
-
-
-def _continuous_quaternions(quat: np.ndarray, split_points: np.ndarray) -> np.ndarray:
-    """Unit quaternions, w >= 0 on each trajectory's first row, then no sign flip from row to row."""
-    quat = quat / np.linalg.norm(quat, axis=1, keepdims=True)
-    for a, b in zip(split_points[:-1], split_points[1:]):
-        if quat[a, 0] < 0.0:
-            quat[a] = -quat[a]
-        for t in range(a + 1, b):
-            if quat[t] @ quat[t - 1] < 0.0:
-                quat[t] = -quat[t]
-    return quat
-
-
-def _central_velocity(qpos: np.ndarray, split_points: np.ndarray, frequency: float) -> np.ndarray:
-    """qvel of each trajectory as the mean of the steps before and after each row (one-sided at
-    the ends): v_t = (d_{t-1,t} + d_{t,t+1}) / 2, d = :func:`finite_difference_velocity`.
-
-    For the body-frame angular velocity both steps are expressed in frame t: the rotation vector
-    of q_{t-1}^-1 q_t is unchanged by the rotation it describes, so frame t-1 and frame t agree.
-    """
-    qvel = np.empty((len(qpos), qpos.shape[1] - 1))
-    for a, b in zip(split_points[:-1], split_points[1:]):
-        steps = finite_difference_velocity(qpos[a:b], frequency)
-        qvel[a] = steps[0]
-        qvel[b - 1] = steps[-1]
-        qvel[a + 1 : b - 1] = 0.5 * (steps[:-1] + steps[1:])
-    return qvel
 
 
 def heading_rotation(quat: np.ndarray) -> np.ndarray:
