@@ -27,3 +27,20 @@ def test_rollout_benchmark_smoke():
     assert bench.vector_steps_per_s(n_envs=4, n_steps=40) > 0
     assert bench.floor_steps_per_s(n_envs=4, n_control_steps=5, n_threads=2) > 0
     assert bench.core_steps_per_s(n_steps=20) > 0
+
+
+def test_gymnasium_overhead_benchmark_smoke():
+    import pytest
+
+    pytest.importorskip("gymnasium")
+    row = load_benchmark("gymnasium_overhead").bench(n_steps=30, rounds=1, n_envs=2)
+    assert row["ratio_LocoGymEnv"] > 0 and row["ratio_LocoVectorEnv"] > 0
+
+
+def test_train_throughput_benchmark_smoke():
+    bench = load_benchmark("train_throughput")
+    runner = bench.make_runner(n_envs=2, steps_per_env=4, threads=1)
+    assert bench.env_only_rate(runner, 8) > 0
+    assert bench.rollout_rate(runner, 1) > 0
+    rate, share = bench.training_rate(runner, 1)
+    assert rate > 0 and 0 < share < 1

@@ -104,9 +104,11 @@ class LocoEnv(Environment):
 
         obs_low = np.full(self.observation.dim, -np.inf)
         obs_high = np.full(self.observation.dim, np.inf)
-        if "goal" in self.observation.slices:
-            obs_low[self.observation.slices["goal"]] = goal.low
-            obs_high[self.observation.slices["goal"]] = goal.high
+        if "goal" in self.observation.slices:  # the goal's bounds, times the group's scale for it
+            scale = self.observation.scales.get("goal", 1.0)
+            ends = np.stack([np.asarray(goal.low) * scale, np.asarray(goal.high) * scale])
+            obs_low[self.observation.slices["goal"]] = ends.min(axis=0)
+            obs_high[self.observation.slices["goal"]] = ends.max(axis=0)
         action_bound = getattr(control, "action_clip", 1.0)  # what the control mode accepts
         mdp_info = MDPInfo(
             Box(obs_low, obs_high),
