@@ -286,3 +286,18 @@ def test_bad_counts_are_refused_before_anything_runs(expert_path, tmp_path, opti
     with pytest.raises(ValueError, match=option):
         experiment(dataset_path=str(expert_path), results_dir=str(tmp_path), **options)
     assert not (tmp_path / "0").exists()
+
+
+@pytest.mark.learning
+def test_single_world_run_extended_after_a_checkpoint_equals_the_longer_run(expert_path, tmp_path):
+    """mushroom-rl's Core (one world) is rebuilt around the resumed agent and env: same metrics."""
+    one_world = {**TINY, "n_envs": 1, "n_eval_episodes": 1}
+    common = dict(dataset_path=str(expert_path), checkpoint_every=1, seed=0, **one_world)
+    experiment(n_epochs=2, results_dir=str(tmp_path / "extended"), **common)
+    assert (tmp_path / "extended" / "0" / "resume.pkl").exists()
+    (tmp_path / "extended" / "0" / "done").unlink()
+    experiment(n_epochs=3, results_dir=str(tmp_path / "extended"), **common)
+    experiment(n_epochs=3, results_dir=str(tmp_path / "whole"), **common)
+    strip = lambda rows: [{k: v for k, v in r.items() if k != "wall_time"} for r in rows]  # noqa: E731
+    got, expected = (strip(read_metrics(tmp_path / name / "0")) for name in ("extended", "whole"))
+    assert len(got) == 3 and got == expected

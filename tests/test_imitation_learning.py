@@ -2,9 +2,9 @@
 demonstrations alone (no environment reward reaches the agents).
 
 Score = (J − J_random) / (J_expert − J_random) with undiscounted returns over 100-step episodes
-(the returns are negative costs, so a plain ratio would be meaningless). Budget: 60 k env steps,
-fits of 2000 steps, ~30 s per algorithm on 2 cores. Expert: the PD law with N(0, 0.1²) action noise,
-50 episodes of demonstrations; the agent is evaluated with its mean action.
+(the returns are negative costs, so a plain ratio would be meaningless). Budget: 48 k env steps in
+24 fits of 2000 steps, scored every 2 fits, ~30 s per algorithm on 2 cores. Expert: the PD law with
+N(0, 0.1²) action noise, 50 episodes of demonstrations; the agent is evaluated with its mean action.
 """
 
 import numpy as np
@@ -67,7 +67,7 @@ def test_gail_ppo_recovers_80_percent_of_the_expert(algo):
     core = Core(agent, env)
     scores = []
     for _ in range(12):
-        core.learn(n_steps=5000, n_steps_per_fit=2000, quiet=True)
+        core.learn(n_steps=4000, n_steps_per_fit=2000, quiet=True)  # whole fits: Core drops a remainder
         agent.deterministic = True
         scores.append((mean_return(agent, env) - j_random) / (j_expert - j_random))
         agent.deterministic = False

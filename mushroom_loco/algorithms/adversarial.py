@@ -8,7 +8,7 @@ discriminator's regularizer (the VDB's β(KL − I_c)). Reward r = −log(1 − 
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 import torch
@@ -29,19 +29,42 @@ class DiscriminatorConfig:
     info_constraint I_c (1 straight, 0.1 for 8 directions), beta_0 (0.1), beta_lr (1e-5).
     """
 
-    hidden: tuple[int, ...] = (512, 256)
-    activation: str = "tanh"
-    lr: float = 5e-5
-    batch_size: int = 2048
-    n_epochs: int = 1
-    fit_every: int = 3
-    entropy_coef: float = 1e-3
-    label_noise: float = 0.0
-    env_reward_fraction: float = 0.0
-    z_size: int = 128
-    info_constraint: float = 1.0
-    beta_0: float = 0.1
-    beta_lr: float = 1e-5
+    hidden: tuple[int, ...] = field(
+        default=(512, 256),
+        metadata={"help": "hidden layer sizes of the discriminator MLP (variational: of its encoder)"},
+    )
+    activation: str = field(
+        default="tanh", metadata={"help": "activation of the hidden layers (networks.ACTIVATIONS)"}
+    )
+    lr: float = field(default=5e-5, metadata={"help": "Adam learning rate (thesis 5e-5)"})
+    batch_size: int = field(
+        default=2048, metadata={"help": "samples per step, half expert, half policy (thesis ~2048)"}
+    )
+    n_epochs: int = field(
+        default=1, metadata={"help": "passes over the policy data per discriminator update"}
+    )
+    fit_every: int = field(
+        default=3, metadata={"help": "train the discriminator on every k-th policy fit (thesis 3)"}
+    )
+    entropy_coef: float = field(
+        default=1e-3, metadata={"help": "weight of the Bernoulli-entropy bonus in the discriminator loss"}
+    )
+    label_noise: float = field(
+        default=0.0,
+        metadata={"help": "ε: labels drawn from [1 − ε, 1] (expert) and [0, ε] (policy); 0: hard labels"},
+    )
+    env_reward_fraction: float = field(
+        default=0.0, metadata={"help": "w in r = (1 − w) r_imitation + w r_env; 0: imitation reward only"}
+    )
+    z_size: int = field(default=128, metadata={"help": "variational only: size of the bottleneck z"})
+    info_constraint: float = field(
+        default=1.0,
+        metadata={"help": "variational only: information constraint I_c (1 straight, 0.1 for 8 directions)"},
+    )
+    beta_0: float = field(
+        default=0.1, metadata={"help": "variational only: initial Lagrange multiplier β of the bottleneck"}
+    )
+    beta_lr: float = field(default=1e-5, metadata={"help": "variational only: step size of β's dual update"})
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "hidden", tuple(int(h) for h in self.hidden))

@@ -10,7 +10,7 @@ networks [512, 256], critic lr 1e-4, GAE λ 0.95.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 import torch
@@ -36,24 +36,41 @@ class PolicyOptimizerConfig:
     n_epochs_line_search, cg_damping. PPO: actor_lr, ppo_epochs, ppo_batch_size, eps_ppo.
     """
 
-    kind: str = "trpo"
-    actor_hidden: tuple[int, ...] = (512, 256)
-    critic_hidden: tuple[int, ...] = (512, 256)
-    activation: str = "tanh"
-    std_0: float = 1.0
-    lam: float = 0.95
-    critic_lr: float = 1e-4
-    critic_batch_size: int = 64
-    critic_epochs: int = 10
-    ent_coeff: float = 1e-3
-    max_kl: float = 5e-3
-    n_epochs_cg: int = 25
-    n_epochs_line_search: int = 10
-    cg_damping: float = 1e-2
-    actor_lr: float = 3e-4
-    ppo_epochs: int = 10
-    ppo_batch_size: int = 64
-    eps_ppo: float = 0.2
+    kind: str = field(
+        default="trpo", metadata={"help": "policy optimizer, mushroom-rl's trpo or ppo (POLICY_OPTIMIZERS)"}
+    )
+    actor_hidden: tuple[int, ...] = field(
+        default=(512, 256), metadata={"help": "hidden layer sizes of the Gaussian policy's mean MLP"}
+    )
+    critic_hidden: tuple[int, ...] = field(
+        default=(512, 256), metadata={"help": "hidden layer sizes of the value-function MLP"}
+    )
+    activation: str = field(
+        default="tanh",
+        metadata={"help": "activation of the hidden layers of policy and critic (networks.ACTIVATIONS)"},
+    )
+    std_0: float = field(default=1.0, metadata={"help": "initial standard deviation of the Gaussian policy"})
+    lam: float = field(default=0.95, metadata={"help": "GAE λ"})
+    critic_lr: float = field(default=1e-4, metadata={"help": "Adam learning rate of the critic"})
+    critic_batch_size: int = field(default=64, metadata={"help": "minibatch size of the critic regression"})
+    critic_epochs: int = field(
+        default=10, metadata={"help": "passes of the critic regression over each fit's data"}
+    )
+    ent_coeff: float = field(default=1e-3, metadata={"help": "weight of the policy's entropy bonus"})
+    max_kl: float = field(default=5e-3, metadata={"help": "TRPO: KL bound of each policy update"})
+    n_epochs_cg: int = field(default=25, metadata={"help": "TRPO: conjugate-gradient iterations per update"})
+    n_epochs_line_search: int = field(
+        default=10, metadata={"help": "TRPO: backtracking line-search steps per update"}
+    )
+    cg_damping: float = field(
+        default=1e-2, metadata={"help": "TRPO: damping added to the Fisher-vector products"}
+    )
+    actor_lr: float = field(default=3e-4, metadata={"help": "PPO: Adam learning rate of the policy"})
+    ppo_epochs: int = field(
+        default=10, metadata={"help": "PPO: passes of the policy update over each fit's data"}
+    )
+    ppo_batch_size: int = field(default=64, metadata={"help": "PPO: minibatch size of the policy update"})
+    eps_ppo: float = field(default=0.2, metadata={"help": "PPO: clip ε of the probability ratio"})
 
     def __post_init__(self) -> None:
         POLICY_OPTIMIZERS.get(self.kind)  # an unknown kind fails here, listing the valid ones

@@ -15,7 +15,7 @@ and losses, ``OnPolicyRunner`` the loop. A rollout step reads ``act`` → ``env.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -40,27 +40,55 @@ SCHEDULES = ("adaptive", "fixed")
 class PPOConfig:
     """Hyper-parameters of ``BatchedPPO``; defaults are APEX's Table 3."""
 
-    lr: float = 1e-3  # Adam learning rate (the starting value under the adaptive schedule)
-    schedule: str = "adaptive"  # "adaptive": rsl_rl's KL-driven lr; "fixed": lr stays constant
-    desired_kl: float = 0.01  # adaptive: lr ÷ factor when KL > 2·desired, × factor when KL < desired/2
-    lr_factor: float = 1.5  # adaptive: multiplicative lr step
-    min_lr: float = 1e-5  # adaptive: lower bound of the lr
-    max_lr: float = 1e-2  # adaptive: upper bound of the lr
-    entropy_coef: float = 0.01  # weight of the entropy bonus in the loss
-    clip: float = 0.2  # PPO ratio clip ε, also the value clip of the clipped value loss
-    value_loss_coef: float = 1.0  # weight of the value loss (averaged over the critics)
-    clipped_value_loss: bool = True  # clip V − V_old to ±clip as PPO2 / rsl_rl do
-    gamma: float = 0.99  # discount γ
-    lam: float = 0.95  # GAE λ
-    n_epochs: int = 5  # passes over each rollout
-    n_minibatches: int = 4  # minibatches per pass (a count: size = T·N // n_minibatches)
-    actor_hidden: tuple[int, ...] = (512, 256, 128)  # hidden layer sizes of the policy mean MLP
-    critic_hidden: tuple[int, ...] = (512, 256, 128)  # hidden layer sizes of each critic MLP
-    activation: str = "elu"  # hidden activation of actor and critics (``networks.ACTIVATIONS``)
-    max_grad_norm: float = 1.0  # global gradient-norm clip of each step
-    init_std: float = 1.0  # initial std of the state-independent, learned Gaussian log-std
-    reward_group_weights: tuple[float, ...] = (1.0,)  # one per reward group / critic (APEX: (0.5, 0.5))
-    normalize_observations: bool = True  # running mean/std of actor and critic inputs
+    lr: float = field(
+        default=1e-3, metadata={"help": "Adam learning rate (the starting value under the adaptive schedule)"}
+    )
+    schedule: str = field(
+        default="adaptive",
+        metadata={"help": '"adaptive": rsl_rl\'s KL-driven lr; "fixed": lr stays constant'},
+    )
+    desired_kl: float = field(
+        default=0.01,
+        metadata={"help": "adaptive: lr ÷ factor when KL > 2·desired, × factor when KL < desired/2"},
+    )
+    lr_factor: float = field(default=1.5, metadata={"help": "adaptive: multiplicative lr step"})
+    min_lr: float = field(default=1e-5, metadata={"help": "adaptive: lower bound of the lr"})
+    max_lr: float = field(default=1e-2, metadata={"help": "adaptive: upper bound of the lr"})
+    entropy_coef: float = field(default=0.01, metadata={"help": "weight of the entropy bonus in the loss"})
+    clip: float = field(
+        default=0.2, metadata={"help": "PPO ratio clip ε, also the value clip of the clipped value loss"}
+    )
+    value_loss_coef: float = field(
+        default=1.0, metadata={"help": "weight of the value loss (averaged over the critics)"}
+    )
+    clipped_value_loss: bool = field(
+        default=True, metadata={"help": "clip V − V_old to ±clip as PPO2 / rsl_rl do"}
+    )
+    gamma: float = field(default=0.99, metadata={"help": "discount γ"})
+    lam: float = field(default=0.95, metadata={"help": "GAE λ"})
+    n_epochs: int = field(default=5, metadata={"help": "passes over each rollout"})
+    n_minibatches: int = field(
+        default=4, metadata={"help": "minibatches per pass (a count: size = T·N // n_minibatches)"}
+    )
+    actor_hidden: tuple[int, ...] = field(
+        default=(512, 256, 128), metadata={"help": "hidden layer sizes of the policy mean MLP"}
+    )
+    critic_hidden: tuple[int, ...] = field(
+        default=(512, 256, 128), metadata={"help": "hidden layer sizes of each critic MLP"}
+    )
+    activation: str = field(
+        default="elu", metadata={"help": "hidden activation of actor and critics (``networks.ACTIVATIONS``)"}
+    )
+    max_grad_norm: float = field(default=1.0, metadata={"help": "global gradient-norm clip of each step"})
+    init_std: float = field(
+        default=1.0, metadata={"help": "initial std of the state-independent, learned Gaussian log-std"}
+    )
+    reward_group_weights: tuple[float, ...] = field(
+        default=(1.0,), metadata={"help": "one per reward group / critic (APEX: (0.5, 0.5))"}
+    )
+    normalize_observations: bool = field(
+        default=True, metadata={"help": "running mean/std of actor and critic inputs"}
+    )
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "actor_hidden", tuple(int(h) for h in self.actor_hidden))

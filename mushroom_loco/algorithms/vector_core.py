@@ -93,6 +93,33 @@ def draw_actions(agent, states: np.ndarray, act_dim: int) -> np.ndarray:
     return np.stack([np.asarray(agent.draw_action(s)) for s in states])
 
 
+def check_step_counts(
+    n_steps: int, n_steps_per_fit: int, n_envs: int = 1, steps_name: str = "n_steps"
+) -> None:
+    """Refuse step counts that do not add up: every collected transition must land in a fit of
+    exactly ``n_steps_per_fit`` transitions, made of whole batch steps of ``n_envs`` worlds.
+    ``steps_name`` names ``n_steps`` in the message (an experiment's ``n_steps_per_epoch``)."""
+    if n_steps < 1 or n_steps_per_fit < 1:
+        raise ValueError(f"need {steps_name} >= 1 and n_steps_per_fit >= 1, got {n_steps}, {n_steps_per_fit}")
+    if n_steps % n_steps_per_fit:
+        raise ValueError(
+            f"{steps_name}={n_steps} is not a multiple of n_steps_per_fit={n_steps_per_fit}: the last "
+            f"{n_steps % n_steps_per_fit} steps would never be fitted; use e.g. {steps_name}="
+            f"{_multiples_near(n_steps, n_steps_per_fit)}"
+        )
+    if n_steps_per_fit % n_envs:
+        raise ValueError(
+            f"n_steps_per_fit={n_steps_per_fit} is not a multiple of the {n_envs} worlds (a batch step "
+            f"adds one transition per world); use e.g. "
+            f"n_steps_per_fit={_multiples_near(n_steps_per_fit, n_envs)}"
+        )
+
+
+def _multiples_near(value: int, step: int) -> str:
+    lower = value // step * step
+    return " or ".join(str(v) for v in sorted({max(lower, step), lower + step}))
+
+
 class VectorCore:
     """Runs any mushroom-rl agent on a ``BatchedLocoEnv``.
 
@@ -111,17 +138,22 @@ class VectorCore:
         self._act_dim = env.info.action_space.shape[0]
 
     def learn(self, n_steps: int, n_steps_per_fit: int, quiet: bool = False) -> None:
-        """Collect ``n_steps`` transitions over all worlds, fitting every ``n_steps_per_fit``
-        (rounded up to whole batch steps: each fit sees ceil(n_steps_per_fit / N) steps per world)."""
-        if n_steps_per_fit < 1 or n_steps < 1:
-            raise ValueError(f"need n_steps >= 1 and n_steps_per_fit >= 1, got {n_steps}, {n_steps_per_fit}")
+        """Collect exactly ``n_steps`` transitions over all worlds and fit on every ``n_steps_per_fit``
+        of them (``n_steps_per_fit / N`` batch steps per fit).
+
+        The counts must add up, or a ``ValueError`` says so before any step: ``n_steps`` a multiple
+        of ``n_steps_per_fit`` (mushroom-rl's ``Core.learn`` silently drops such a remainder; fitting
+        it as a shorter batch would change the algorithm) and ``n_steps_per_fit`` a multiple of the
+        number of worlds N (a batch step adds one transition per world).
+        """
         n = self.env.n_envs
-        steps_per_fit = -(-n_steps_per_fit // n)
+        check_step_counts(n_steps, n_steps_per_fit, n)
+        steps_per_fit = n_steps_per_fit // n
         buffer = TransitionBuffer(n, steps_per_fit, self._obs_dim, self._act_dim)
         states = self._reset_all()
         episode_steps = np.zeros(n, dtype=int)
         with tqdm(total=n_steps, disable=quiet, dynamic_ncols=True, leave=False) as bar:
-            for _ in range(-(-n_steps // n)):
+            for _ in range(n_steps // n):
                 states, episode_steps = self._step(states, episode_steps, buffer)
                 self.global_step += n
                 self.env.set_training_progress(global_step=self.global_step)

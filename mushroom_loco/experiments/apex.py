@@ -117,14 +117,30 @@ def experiment(
 ) -> dict:
     """One APEX-study run; returns the last epoch's metrics. Already ``done`` runs return at once.
 
-    env_name: a Go2 task with a reference (UnitreeGo2.trot | pace | pronk | canter | multi);
-    method: apex | motion_imitation | single_critic (``METHODS``); prior_kind: exponential | cosine |
-    discrete (``ActionPriorSchedule``, on the fraction of this run's iterations); reward_weights:
-    paper | code; randomization, pushes: APEX's domain randomization and pushes in training;
-    eval_pushes: pushes while evaluating (off: Table 2 measures tracking, not recovery);
-    best_metric: vel_rms | height_rms | episode_length picks ``agent_best.pt``; ``options``: PPO
-    hyper-parameters ``ppo_<field>`` of ``PPOConfig`` (APEX Table 3 by default; the critics'
-    weights 0.5, 0.5, or 1 for single_critic) and labels (recorded only).
+    Args:
+        env_name: a Go2 task with a reference (UnitreeGo2.trot | pace | pronk | canter | multi | gaits);
+        method: apex | motion_imitation | single_critic (``METHODS``);
+        prior_kind: exponential | cosine | discrete (``ActionPriorSchedule``, on the fraction of this
+            run's iterations);
+        n_epochs: epochs of the run (each: PPO iterations, an evaluation, a metrics.csv row);
+        n_iterations_per_epoch: PPO iterations per epoch;
+        n_envs: training worlds;
+        n_steps_per_env: rollout steps per world and iteration (samples: n_envs × n_steps_per_env);
+        n_eval_envs: worlds of the evaluation (the prior off);
+        n_eval_steps: control steps of each evaluation;
+        reward_weights: paper | code;
+        randomization: APEX's domain randomization in training (and evaluation);
+        pushes: APEX's pushes in training;
+        eval_pushes: pushes while evaluating (off: Table 2 measures tracking, not recovery);
+        pd_law: python | actuator, where the PD + prior law runs (``UnitreeGo2``);
+        physics_threads: threads stepping each batched env's physics;
+        checkpoint_every: epochs between checkpoints (agent_epoch_<E>.pt and the resume point);
+        best_metric: vel_rms | height_rms | episode_length picks ``agent_best.pt``;
+        torch_threads: torch's intra-op threads;
+        seed: seed of torch, numpy and the worlds' generators; the run writes <results_dir>/<seed>/;
+        results_dir: folder of the runs, one subfolder per seed;
+        options: PPO hyper-parameters ``ppo_<field>`` of ``PPOConfig`` (APEX Table 3 by default; the
+            critics' weights 0.5, 0.5, or 1 for single_critic) and labels (recorded only).
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
     hyper, labels = HYPER_PARAMETERS.split(options)
@@ -201,6 +217,7 @@ def _log(row: dict) -> str:
 HYPER_PARAMETERS.expose(experiment)
 
 if __name__ == "__main__":
-    from experiment_launcher import run_experiment
+    # experiment_launcher's run_experiment, with a help line per option in --help
+    from mushroom_loco.cli.experiment_args import run_experiment
 
     run_experiment(experiment)

@@ -27,7 +27,7 @@ from mushroom_loco.algorithms import (
     VAILfO,
 )
 from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig
-from mushroom_loco.algorithms.vector_core import VectorCore
+from mushroom_loco.algorithms.vector_core import VectorCore, check_step_counts
 from mushroom_loco.datasets import load_dataset, save_dataset
 from mushroom_loco.environments import LocoEnv
 from mushroom_loco.environments.goals import EIGHT_DIRECTIONS
@@ -85,18 +85,31 @@ def experiment(
 ) -> dict:
     """One training run; returns the last epoch's metrics. Already ``done`` runs return at once.
 
-    env_name: registered env; algorithm: GAIL | GAILfO | VAIL | VAILfO;
-    dataset_path: demonstrations (.npz); empty: generate them with the MPC expert (expert_backend,
-    expert_samples per trajectory at 500 Hz, expert_noise_seeds) for the task's directions;
-    n_envs > 1 runs the vector core on a batched env; best_metric: the metrics.csv column that
-    picks ``agent_best.msh`` (R_stochastic: the thesis's choice, seed 002 5.1 "we only evaluate
-    the stochastic policies"; R_deterministic is the alternative). ``options``: the
-    hyper-parameters ``policy_<field>`` of ``PolicyOptimizerConfig`` (policy_kind trpo | ppo,
-    policy_actor_hidden, policy_critic_hidden, policy_std_0, ...) and ``disc_<field>`` of
-    ``DiscriminatorConfig`` (disc_hidden, disc_lr, disc_info_constraint, ...), the thesis's values
-    by default (``HYPER_PARAMETERS``; layer sizes as comma-separated strings); any other keyword
-    (e.g. grid=..., task=... from a launcher's ``key__`` folders) is a label, only recorded in
-    config.json.
+    Args:
+        env_name: a registered env (``mushroom-loco envs``), e.g. UnitreeA1.8dir.torque;
+        algorithm: GAIL | GAILfO | VAIL | VAILfO (``ALGORITHMS``);
+        dataset_path: demonstrations (.npz); empty: generate them with the MPC expert for the
+            task's directions (written to the run folder as expert.npz);
+        expert_backend: simulator of the MPC expert when generating: mujoco | pybullet;
+        expert_samples: samples per generated trajectory, at 500 Hz;
+        expert_noise_seeds: generated trajectories per direction (seed 0 without noise);
+        n_epochs: epochs of the run (each: learning, evaluation, a metrics.csv row);
+        n_steps_per_epoch: environment steps per epoch, a multiple of n_steps_per_fit;
+        n_steps_per_fit: steps per agent fit (one TRPO/PPO update), a multiple of n_envs;
+        n_eval_episodes: episodes per evaluation, of the stochastic and of the deterministic policy;
+        n_envs: worlds; > 1 runs the vector core on a batched env;
+        checkpoint_every: epochs between checkpoints (agent_epoch_<E>.msh and the resume point);
+        best_metric: the metrics.csv column that picks agent_best.msh (R_stochastic: the thesis's
+            choice, seed 002 5.1 "we only evaluate the stochastic policies"; R_deterministic is the
+            alternative);
+        torch_threads: torch's intra-op threads;
+        seed: seed of torch, numpy and the worlds' generators; the run writes <results_dir>/<seed>/;
+        results_dir: folder of the runs, one subfolder per seed;
+        options: the hyper-parameters ``policy_<field>`` of ``PolicyOptimizerConfig`` and
+            ``disc_<field>`` of ``DiscriminatorConfig``, the thesis's values by default
+            (``HYPER_PARAMETERS``; layer sizes as comma-separated strings); any other keyword (e.g.
+            grid=..., task=... from a launcher's ``key__`` folders) is a label, only recorded in
+            config.json.
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
     hyper, labels = HYPER_PARAMETERS.split(options)
@@ -114,6 +127,8 @@ def experiment(
         expert_samples=expert_samples,
         expert_noise_seeds=expert_noise_seeds,
     )
+    # every epoch's steps in whole fits of whole batch steps (mushroom-rl's Core would drop a remainder)
+    check_step_counts(n_steps_per_epoch, n_steps_per_fit, n_envs, steps_name="n_steps_per_epoch")
     runner = ExperimentRunner(
         Path(results_dir) / str(seed),
         {**arguments, **hyper, "labels": labels},
@@ -164,6 +179,19 @@ class ImitationTrainer:
         self.n_eval_episodes = n_eval_episodes
         self.env_steps = 0
         self._fits_before = 0
+
+    def __getstate__(self) -> dict:
+        """Everything but mushroom-rl's ``Core`` (it holds lambdas and no state across ``learn``
+        calls: each starts new episodes), rebuilt on load around the same agent and env."""
+        state = self.__dict__.copy()
+        if isinstance(self.core, Core):
+            state["core"] = ("Core", self.core.mdp)
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        if isinstance(state["core"], tuple):
+            state["core"] = Core(state["agent"], state["core"][1])
+        self.__dict__.update(state)
 
     def train_epoch(self) -> dict:
         progress = self.env.core.progress
@@ -256,6 +284,7 @@ def _discriminator_stats(fit_logs: list[dict]) -> dict[str, float]:
 HYPER_PARAMETERS.expose(experiment)
 
 if __name__ == "__main__":
-    from experiment_launcher import run_experiment
+    # experiment_launcher's run_experiment, with a help line per option in --help
+    from mushroom_loco.cli.experiment_args import run_experiment
 
     run_experiment(experiment)

@@ -38,6 +38,19 @@ class HyperParameters:
                 )
         return params
 
+    def help(self) -> dict[str, str]:
+        """One line of help per option: the config field's ``metadata["help"]`` (empty if it has none),
+        tuples marked as comma-separated. Command lines (``--help``) show it."""
+        texts = {}
+        for prefix, defaults in self.configs.items():
+            hints = typing.get_type_hints(type(defaults))
+            for field in dataclasses.fields(defaults):
+                text = field.metadata.get("help", "")
+                if typing.get_origin(hints[field.name]) is tuple:
+                    text = f"{text} (comma-separated)" if text else "comma-separated"
+                texts[prefix + field.name] = text
+        return texts
+
     def split(self, options: dict) -> tuple[dict, dict]:
         """(every hyper-parameter, given or else its default; the labels) from an experiment's options.
 
@@ -68,7 +81,8 @@ class HyperParameters:
 
     def expose(self, function: Callable) -> None:
         """Show the hyper-parameters in ``function``'s signature (before its ``**options``), so that
-        experiment_launcher's argparse offers them; ``function`` takes them through ``options``."""
+        experiment_launcher's argparse offers them, and their help in ``function.hyper_parameter_help``;
+        ``function`` takes them through ``options``."""
         signature = inspect.signature(function)
         parameters = list(signature.parameters.values())
         function.__signature__ = signature.replace(
@@ -78,6 +92,7 @@ class HyperParameters:
             **function.__annotations__,
             **{p.name: p.annotation for p in self.parameters},
         }
+        function.hyper_parameter_help = self.help()  # read by the command lines' --help
 
 
 def parse_tuple(name: str, text: str, item: type) -> tuple:

@@ -1,0 +1,1 @@
+"""The ``mushroom-loco`` command line (``python -m mushroom_loco.cli``): see ``main``."""

@@ -1,0 +1,125 @@
+"""``mushroom-loco play CHECKPOINT``: watch a trained agent on its env, the action prior off.
+
+With a display it opens MuJoCo's viewer in real time and the keyboard steers the goal (the keys are
+printed at the start, see ``mushroom_loco.viewer``); without one (no DISPLAY / WAYLAND_DISPLAY), or
+with ``--video``, it writes an MP4 instead. The env defaults to the run's own: ``env_name`` of the
+``config.json`` next to the checkpoint, and for APEX runs their evaluation env (``pd_law``,
+``randomization`` as trained, pushes as ``eval_pushes``)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+from pathlib import Path
+
+from mushroom_loco.cli.common import CommandError, HelpFormatter, has_display, parse_key_values
+
+
+def build_parser(prog: str) -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog=prog, description=__doc__.replace("``", ""), formatter_class=HelpFormatter
+    )
+    parser.add_argument(
+        "checkpoint", type=Path, help="BatchedPPO checkpoint (.pt, APEX runs) or GAIL-family agent (.msh)"
+    )
+    parser.add_argument("--env", help="env name (default: env_name of the config.json beside the checkpoint)")
+    parser.add_argument(
+        "--video",
+        type=Path,
+        nargs="?",
+        const=Path("play.mp4"),
+        help="write this MP4 instead of opening the viewer (bare --video: play.mp4, also without a display)",
+    )
+    parser.add_argument(
+        "--steps", type=int, help="control steps to run (default: viewer until closed, video 500)"
+    )
+    parser.add_argument(
+        "--seed", type=int, default=0, help="seed of the env (start states, goals, randomization)"
+    )
+    parser.add_argument(
+        "--stochastic", action="store_true", help="sample actions instead of the policy's mean"
+    )
+    parser.add_argument("--prior-weight", type=float, default=0.0, help="action-prior weight (0: deployment)")
+    parser.add_argument(
+        "--goal",
+        type=_floats,
+        help="goal vector held throughout, comma-separated in the env's goal layout (see 'envs NAME')",
+    )
+    parser.add_argument("--width", type=int, default=640, help="video frame width in pixels")
+    parser.add_argument("--height", type=int, default=360, help="video frame height in pixels")
+    parser.add_argument(
+        "--env-option",
+        action="append",
+        metavar="KEY=VALUE",
+        help="keyword argument of LocoEnv.make (value as JSON), overriding the run's; repeatable",
+    )
+    return parser
+
+
+def main(argv: list[str], prog: str) -> int:
+    args = build_parser(prog).parse_args(argv)
+    if not args.checkpoint.is_file():
+        raise CommandError(f"no checkpoint at {args.checkpoint}")
+    config = _run_config(args.checkpoint)
+    env_name = args.env or config.get("env_name")
+    if not env_name:
+        raise CommandError(f"no config.json with env_name beside {args.checkpoint}; pass --env NAME")
+    env_options = {**env_options_of_run(config), **parse_key_values(args.env_option, "--env-option")}
+    video = args.video if args.video is not None or has_display() else Path("play.mp4")
+    if video is not None:
+        os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: offscreen without a display
+    from mushroom_loco.algorithms import CheckpointError
+    from mushroom_loco.environments import UnknownEnvironmentError
+    from mushroom_loco.viewer import PlayError, load_agent, play
+
+    try:
+        agent = load_agent(args.checkpoint)
+        written = play(
+            agent,
+            env_name,
+            video=video,
+            n_steps=args.steps,
+            seed=args.seed,
+            deterministic=not args.stochastic,
+            prior_weight=args.prior_weight,
+            goal=args.goal,
+            width=args.width,
+            height=args.height,
+            env_options=env_options,
+        )
+    except (CheckpointError, UnknownEnvironmentError, PlayError) as err:
+        raise CommandError(str(err)) from None
+    if written is not None:
+        print(f"wrote {written}")
+    return 0
+
+
+def env_options_of_run(config: dict) -> dict:
+    """The env options of an APEX run's evaluation env (see ``experiments.apex``): the same PD law
+    and domain randomization as in training, pushes only if it evaluated with them. Other runs: none."""
+    options = {}
+    if "pd_law" in config:
+        options["pd_law"] = config["pd_law"]
+    if config.get("randomization") is False:
+        options["randomization"] = None
+    if "eval_pushes" in config:
+        options["pushes"] = bool(config["eval_pushes"])
+    return options
+
+
+def _run_config(checkpoint: Path) -> dict:
+    path = checkpoint.parent / "config.json"
+    if not path.is_file():
+        return {}
+    try:
+        return json.loads(path.read_text())
+    except json.JSONDecodeError:
+        return {}
+
+
+def _floats(text: str) -> list[float]:
+    try:
+        return [float(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from None
