@@ -96,8 +96,10 @@ def test_wrapped_subcommand_help_is_the_wrapped_command_line_with_defaults(name,
     assert text.startswith(f"usage: mushroom-loco {name}")
     line = " ".join(text.split(option)[-1].split())
     assert "(default:" in line.split("--")[0]
-    if name == "generate":  # an option defined without a help text still shows its default
-        assert "--record-rate RECORD_RATE (default: 500.0)" in " ".join(text.split())
+    if name == "generate":  # every option has a help line and its default
+        assert "--record-rate RECORD_RATE Hz at which samples are recorded (default: 500.0)" in " ".join(
+            text.split()
+        )
 
 
 def test_train_help_lists_the_experiments_and_each_experiments_options(capsys):

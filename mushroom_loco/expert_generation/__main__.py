@@ -24,10 +24,12 @@ from mushroom_loco.registry import UnknownNameError
 from mushroom_loco.robots import ROBOTS
 
 
-def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, GenerationConfig]:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
+def parse_args(
+    argv: list[str] | None, prog: str | None = None
+) -> tuple[argparse.Namespace, GenerationConfig]:
+    from mushroom_loco.cli.common import HelpFormatter  # each option's default on its help line
+
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__, formatter_class=HelpFormatter)
     parser.add_argument("--out", type=Path, required=True, help="dataset file (.npz) to write")
     parser.add_argument("--robot", default="a1", help=", ".join(ROBOTS.names()))
     parser.add_argument("--backend", default="mujoco", help=", ".join(BACKENDS.names()))
@@ -47,7 +49,12 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, GenerationCo
     parser.add_argument(
         "--speed", type=float, default=None, help="m/s (default: --speed-fraction of the ellipse)"
     )
-    parser.add_argument("--speed-fraction", type=float, default=THESIS_SPEED_FRACTION)
+    parser.add_argument(
+        "--speed-fraction",
+        type=float,
+        default=THESIS_SPEED_FRACTION,
+        help="walking speed as a fraction of the robot's speed ellipse in each direction",
+    )
     parser.add_argument(
         "--noise-seeds", type=int, default=3, help="trajectories per direction; seed 0 noise-free"
     )
@@ -55,22 +62,24 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, GenerationCo
     parser.add_argument(
         "--samples", type=int, default=50_000, help="samples per trajectory at the record rate"
     )
-    parser.add_argument("--record-rate", type=float, default=500.0)
+    parser.add_argument("--record-rate", type=float, default=500.0, help="Hz at which samples are recorded")
     parser.add_argument(
         "--env-rate", type=float, default=100.0, help="resample to this rate; 0 keeps the record rate"
     )
     parser.add_argument(
         "--yaw-augmentation", type=float, nargs="*", default=(), help="extra yaw copies (degrees)"
     )
-    parser.add_argument("--random-start-yaw", action="store_true")
+    parser.add_argument(
+        "--random-start-yaw", action="store_true", help="start each trajectory at a random heading"
+    )
     parser.add_argument(
         "--physics-dt", type=float, default=None, help="s (default: the robot's expert settings)"
     )
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=int, default=0, help="seed of the noise (one seed, one dataset)")
     parser.add_argument(
         "--workers", type=int, default=1, help="processes for the trajectories (same dataset for any)"
     )
-    parser.add_argument("--quiet", action="store_true")
+    parser.add_argument("--quiet", action="store_true", help="no progress output")
     args = parser.parse_args(argv)
     config = GenerationConfig(
         robot=args.robot,
@@ -94,9 +103,9 @@ def parse_args(argv: list[str] | None) -> tuple[argparse.Namespace, GenerationCo
     return args, config
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: list[str] | None = None, prog: str | None = None) -> int:
     try:
-        args, config = parse_args(argv)
+        args, config = parse_args(argv, prog)
         dataset, stats = generate(config, quiet=args.quiet)
     except (ValueError, UnknownNameError) as err:
         print(f"error: {err}", file=sys.stderr)

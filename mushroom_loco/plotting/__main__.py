@@ -68,15 +68,20 @@ def report(folder: Path, out: Path, study: str, threshold: float, **overrides) -
     return figures, table
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
-    parser.add_argument("results", type=Path)
+def main(argv: list[str] | None = None, prog: str | None = None) -> int:
+    from mushroom_loco.cli.common import HelpFormatter  # each option's default on its help line
+
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__, formatter_class=HelpFormatter)
+    parser.add_argument("results", type=Path, help="results folder: every metrics.csv below it is read")
     parser.add_argument(
         "--out", type=Path, default=None, help="folder for the figures (default <results>/plots)"
     )
-    parser.add_argument("--study", choices=("auto", *STUDIES), default="auto")
+    parser.add_argument(
+        "--study",
+        choices=("auto", *STUDIES),
+        default="auto",
+        help="what to draw: irl (the thesis), apex (Table 2), auto (apex when the runs log vel_rms)",
+    )
     parser.add_argument(
         "--columns", type=lambda text: tuple(text.split(",")), default=None, help="comma-separated metrics"
     )
