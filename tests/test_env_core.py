@@ -292,3 +292,21 @@ def test_observation_noise_is_per_term_on_live_states_only_and_seeded():
     assert 0.2 < np.std(obs[block] - clean[block]) < 1.0
     with pytest.raises(ValueError, match="noise"):
         LocoEnv.make(ENV, observation_noise={"policy": {"feet_pos_heading": 0.1}})
+
+
+def test_worlds_left_out_of_a_masked_step_draw_no_noise():
+    """A world not stepped keeps its generator, so it stays in step with a single env of its seed."""
+    from mushroom_loco.environments.vector import BatchedLocoEnv
+
+    noise = {"policy": {"joint_vel": 0.5}}
+    batched = BatchedLocoEnv(ENV, 2, seed=3, n_threads=1, observation_noise=noise)
+    single = LocoEnv.make(ENV, seed=4, observation_noise=noise)  # ≡ world 1
+    batched.reset()
+    single.reset()
+    action = stand_action(single)
+    for _ in range(3):
+        batched.step(np.tile(action, (2, 1)), mask=np.array([True, False]))
+    for _ in range(3):
+        obs, *_ = batched.step(np.tile(action, (2, 1)))
+        expected, *_ = single.step(action)
+        np.testing.assert_array_equal(obs[1], expected)

@@ -308,10 +308,11 @@ class LocoWorlds:
                 if len(due):
                     hook.on_interval(self, due)
         view = self.view() if self._view is None else view
-        obs = self.observation(view, self.rngs)
+        stepped = None if mask is None else active  # noise only for the worlds that stepped
+        obs = self.observation(view, self.rngs, stepped)
         for group, observation in self.observations.items():
             if group != "policy":
-                info[f"obs_{group}"] = observation(view, self.rngs)
+                info[f"obs_{group}"] = observation(view, self.rngs, stepped)
         return obs, reward, absorbing, info
 
     # pieces and helpers ----------------------------------------------------------------------

@@ -209,8 +209,12 @@ class Observation:
         self._blocks = [(self.slices[part], term) for part, term in zip(self.parts, self._terms)]
         self._scaled = [(self.slices[part], scale) for part, scale in scales.items()]
 
-    def __call__(self, view: StateView, rngs: list[np.random.Generator] | None = None) -> np.ndarray:
-        """(N, dim) observations of a view; noise is drawn from the worlds' ``rngs`` if given."""
+    def __call__(
+        self, view: StateView, rngs: list[np.random.Generator] | None = None, active: np.ndarray | None = None
+    ) -> np.ndarray:
+        """(N, dim) observations of a view; noise is drawn from the worlds' ``rngs`` if given, only in
+        the ``active`` worlds (all by default), so a world not stepped draws nothing and stays in step
+        with a single env of its seed."""
         out = np.empty((view.n, self.dim))
         for block, term in self._blocks:
             out[:, block] = term(view)
@@ -220,7 +224,9 @@ class Observation:
             for part, std in self.noise.items():
                 block = self.slices[part]
                 width = block.stop - block.start
-                out[:, block] += np.stack([rng.normal(0.0, std, width) for rng in rngs])
+                rows = range(view.n) if active is None else np.flatnonzero(active)
+                for i in rows:
+                    out[i, block] += rngs[i].normal(0.0, std, width)
         return out
 
     def mask(self, parts: tuple[str, ...]) -> np.ndarray:
