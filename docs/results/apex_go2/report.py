@@ -71,7 +71,8 @@ def main() -> None:
     for best in sorted(args.folder.rglob("agent_best.pt")):
         run_dir = best.parent
         config = json.loads((run_dir / "config.json").read_text())
-        env_name, label = config["env_name"], f"{config['method']}/{run_dir.name}"
+        env_name = config["env_name"]
+        label = f"{env_name}/{config['method']}/{run_dir.name}"
         agent = BatchedPPO.load(best)
         env = LocoEnv.make(env_name)
         dt, feet = env.info.dt, env.robot.feet
