@@ -2,15 +2,13 @@
 checked options, and a run killed mid-epoch that resumes to the same metrics cell for cell."""
 
 import csv
-import json
 import os
-import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
+from killing import kill_after_checkpoint
 
 from mushroom_loco.algorithms.ppo import BatchedPPO
 from mushroom_loco.environments.vector import BatchedLocoEnv
@@ -90,17 +88,8 @@ def test_run_killed_mid_epoch_resumes_to_the_same_metrics(tmp_path):
     env = dict(os.environ, MUJOCO_GL="egl")
     whole = subprocess.run(_args(tmp_path / "whole"), capture_output=True, text=True, env=env, timeout=300)
     assert whole.returncode == 0, whole.stdout + whole.stderr
-    process = subprocess.Popen(
-        _args(tmp_path / "killed"), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env
-    )
     state = tmp_path / "killed" / "0" / "state.json"
-    deadline = time.time() + 120
-    while time.time() < deadline and not (state.exists() and json.loads(state.read_text())["epoch"] >= 1):
-        time.sleep(0.05)
-    time.sleep(0.3)  # into the next epoch
-    process.send_signal(signal.SIGKILL)
-    process.wait()
-    killed_at = json.loads(state.read_text())["epoch"]
+    killed_at = kill_after_checkpoint(_args(tmp_path / "killed"), state, epoch=1, env=env, delay=0.3)
     assert 1 <= killed_at < 4
     resumed = subprocess.run(_args(tmp_path / "killed"), capture_output=True, text=True, env=env, timeout=300)
     assert resumed.returncode == 0, resumed.stdout + resumed.stderr

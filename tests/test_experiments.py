@@ -6,14 +6,13 @@ import importlib.util
 import inspect
 import json
 import os
-import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
+from killing import kill_after_checkpoint
 from scipy import stats
 
 from mushroom_loco.algorithms import DiscriminatorConfig
@@ -121,15 +120,8 @@ def test_killed_run_resumes_to_the_uninterrupted_metrics(expert_path, tmp_path):
     )
     assert whole.returncode == 0, whole.stdout + whole.stderr
     args = _run_args(expert_path, tmp_path / "killed")
-    process = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env)
     state = tmp_path / "killed" / "0" / "state.json"
-    deadline = time.time() + 120
-    while time.time() < deadline and not (state.exists() and json.loads(state.read_text())["epoch"] >= 2):
-        time.sleep(0.05)
-    time.sleep(0.2)  # into the next epoch
-    process.send_signal(signal.SIGKILL)
-    process.wait()
-    killed_at = json.loads(state.read_text())["epoch"]
+    killed_at = kill_after_checkpoint(args, state, epoch=2, env=env, delay=0.2)
     assert 2 <= killed_at < 4 and not (tmp_path / "killed" / "0" / "done").exists()
     resumed = subprocess.run(args, capture_output=True, text=True, env=env, timeout=300)
     assert resumed.returncode == 0, resumed.stdout + resumed.stderr

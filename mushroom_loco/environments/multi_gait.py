@@ -126,10 +126,7 @@ class MultiGaitReference(ReferenceMotion):
             self.local[i] = rng.integers(self.lengths[gait]) if self.rsi else 0
             self.frame[i] = self.starts[gait] + self.local[i]
             if self.rsi:
-                data = worlds.datas[i]
-                data.qpos[:] = self.clip.qpos[self.frame[i]]
-                data.qpos[self._xy] = 0.0
-                data.qvel[:] = self.clip.qvel[self.frame[i]]
+                self._put_in_clip_state(worlds, i)
         if self.rsi:
             worlds.refresh(ids)
         self._publish(worlds, ids)

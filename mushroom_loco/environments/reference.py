@@ -63,13 +63,17 @@ class ReferenceMotion(Hook):
         for i in ids:
             self.frame[i] = worlds.rngs[i].integers(self.length) if self.rsi else 0
             if self.rsi:
-                data = worlds.datas[i]
-                data.qpos[:] = self.clip.qpos[self.frame[i]]
-                data.qpos[self._xy] = 0.0
-                data.qvel[:] = self.clip.qvel[self.frame[i]]
+                self._put_in_clip_state(worlds, i)
         if self.rsi:
             worlds.refresh(ids)
         self._publish(worlds, ids)
+
+    def _put_in_clip_state(self, worlds: LocoWorlds, i: int) -> None:
+        """RSI: world i in the clip's state at its frame, xy at the origin (call ``refresh`` after)."""
+        data = worlds.datas[i]
+        data.qpos[:] = self.clip.qpos[self.frame[i]]
+        data.qpos[self._xy] = 0.0
+        data.qvel[:] = self.clip.qvel[self.frame[i]]
 
     def after_step(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
         self.frame[ids] = (self.frame[ids] + 1) % self.length

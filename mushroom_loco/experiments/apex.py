@@ -15,7 +15,6 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
-import torch
 
 from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
@@ -169,14 +168,9 @@ def experiment(
         RESUMABLE_KEYS,
     )
     if runner_files.done:
-        print(f"{runner_files.run_dir} is done; delete its 'done' file to run it again")
-        return runner_files.last_metrics()
-    runner_files.prepare()
-    torch.set_num_threads(torch_threads)
-    trainer = runner_files.resume()
+        return runner_files.finished()
+    trainer = runner_files.begin(seed, torch_threads)
     if trainer is None:
-        torch.manual_seed(seed)
-        np.random.seed(seed)
         env_kwargs = dict(
             reward_weights=reward_weights,
             randomization=APEX_RANDOMIZATION if randomization else None,

@@ -14,7 +14,6 @@ see ``best.json``), ``state.json`` and ``resume.pkl`` (where and how to resume e
 from pathlib import Path
 
 import numpy as np
-import torch
 from mushroom_rl.core import Core
 
 from mushroom_loco.algorithms import (
@@ -137,14 +136,9 @@ def experiment(
         best_metric,
     )
     if runner.done:
-        print(f"{runner.run_dir} is done; delete its 'done' file to run it again")
-        return runner.last_metrics()
-    runner.prepare()
-    torch.set_num_threads(torch_threads)
-    trainer = runner.resume()
+        return runner.finished()
+    trainer = runner.begin(seed, torch_threads)
     if trainer is None:
-        torch.manual_seed(seed)
-        np.random.seed(seed)
         dataset = _demonstrations(
             env_name, dataset_path, expert_backend, expert_samples, expert_noise_seeds, seed, runner.run_dir
         )

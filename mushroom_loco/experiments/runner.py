@@ -88,6 +88,22 @@ class ExperimentRunner:
         rows = read_metrics(self.run_dir)
         return rows[-1] if rows else {}
 
+    def finished(self) -> dict:
+        """The last row of a ``done`` run (it is not run again)."""
+        print(f"{self.run_dir} is done; delete its 'done' file to run it again")
+        return self.last_metrics()
+
+    def begin(self, seed: int, torch_threads: int):
+        """Create the folder and config, set torch's threads; the resumed trainer, or None for a fresh
+        start, with the global torch and numpy generators seeded by ``seed``."""
+        self.prepare()
+        torch.set_num_threads(torch_threads)
+        trainer = self.resume()
+        if trainer is None:
+            torch.manual_seed(seed)
+            np.random.seed(seed)
+        return trainer
+
     def prepare(self) -> None:
         """Create the folder and write ``config.json`` (after the checks, before any work)."""
         self.run_dir.mkdir(parents=True, exist_ok=True)
