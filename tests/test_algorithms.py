@@ -9,7 +9,7 @@ from mushroom_rl.core import Core
 from mushroom_loco.algorithms import (
     GAIL,
     VAIL,
-    AdversarialRewardModel,
+    AdversarialComponent,
     CheckpointError,
     DemonstrationError,
     Demonstrations,
@@ -20,11 +20,14 @@ from mushroom_loco.algorithms import (
     VAILfO,
     VariationalDiscriminator,
 )
-from mushroom_loco.algorithms.adversarial import bernoulli_entropy, imitation_reward
+from mushroom_loco.algorithms.adversarial import LOSSES, REWARDS, ExpertSamples, bernoulli_entropy
 from mushroom_loco.environments.point_mass import PointMass
 
 SMALL_POLICY = dict(actor_hidden=(16,), critic_hidden=(16,), critic_epochs=1, ppo_epochs=1)
 SMALL_DISC = dict(hidden=(16,), batch_size=64, z_size=4, fit_every=1)
+
+
+imitation_reward = REWARDS.get("log_one_minus")
 
 
 def test_reward_formula_on_hand_set_logits():
@@ -37,20 +40,20 @@ def test_reward_formula_on_hand_set_logits():
 
 
 def test_loss_is_bce_minus_entropy_bonus_with_expert_label_one():
-    model = AdversarialRewardModel(3, DiscriminatorConfig(hidden=(8,), entropy_coef=0.1), variational=False)
+    model = AdversarialComponent(3, DiscriminatorConfig(hidden=(8,), entropy_coef=0.1))
     labels = model.labels(2, 2, np.random.default_rng(0))
     np.testing.assert_array_equal(labels.numpy(), [1.0, 1.0, 0.0, 0.0])
     logits = torch.tensor([2.0, -1.0, 0.5, -2.0])
     p = torch.sigmoid(logits)
     bce = -(labels * torch.log(p) + (1 - labels) * torch.log(1 - p)).mean()
     entropy = -(p * torch.log(p) + (1 - p) * torch.log(1 - p)).mean()
-    loss = model.loss(logits, labels, torch.zeros(4))
+    loss = LOSSES.get("bce")(logits, labels) - 0.1 * bernoulli_entropy(logits).mean()
     assert loss.item() == pytest.approx((bce - 0.1 * entropy).item(), rel=1e-6)
     assert bernoulli_entropy(torch.tensor([0.0])).item() == pytest.approx(np.log(2.0), rel=1e-6)
 
 
 def test_noisy_labels_stay_in_their_bands():
-    model = AdversarialRewardModel(3, DiscriminatorConfig(hidden=(8,), label_noise=0.2), variational=False)
+    model = AdversarialComponent(3, DiscriminatorConfig(hidden=(8,), label_noise=0.2))
     labels = model.labels(500, 500, np.random.default_rng(0)).numpy()
     assert labels[:500].min() >= 0.8 and labels[:500].max() <= 1.0 and labels[:500].std() > 0.03
     assert labels[500:].min() >= 0.0 and labels[500:].max() <= 0.2
@@ -111,11 +114,13 @@ def test_vdb_kl_matches_closed_form():
 def test_discriminator_separates_two_gaussians(variational):
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
-    config = DiscriminatorConfig(hidden=(32, 32), lr=3e-3, batch_size=256, z_size=8, info_constraint=2.0)
-    model = AdversarialRewardModel(4, config, variational=variational)
+    config = DiscriminatorConfig(
+        hidden=(32, 32), lr=3e-3, batch_size=256, z_size=8, info_constraint=2.0, max_steps=0
+    )
     expert = rng.normal(1.5, 1.0, size=(2000, 4)).astype(np.float32)
+    model = AdversarialComponent(4, config, ExpertSamples(expert), variational=variational)
     for _ in range(30):
-        stats = model.train(rng.normal(-1.5, 1.0, size=(1000, 4)).astype(np.float32), expert, rng)
+        stats = model.train(rng.normal(-1.5, 1.0, size=(1000, 4)).astype(np.float32), rng)
     assert stats["disc_acc_expert"] > 0.95 and stats["disc_acc_policy"] > 0.95
     policy_test = rng.normal(-1.5, 1.0, size=(500, 4)).astype(np.float32)
     assert model.reward(expert[:500]).mean() > model.reward(policy_test).mean() + 1.0

@@ -1,14 +1,16 @@
 """Imitation algorithms as mushroom-rl agents."""
 
 from mushroom_loco.algorithms.adversarial import (
-    AdversarialRewardModel,
+    PRESETS,
+    AdversarialComponent,
     DiscriminatorConfig,
     TransitionFeatures,
+    preset,
 )
 from mushroom_loco.algorithms.checkpoint import CheckpointError
 from mushroom_loco.algorithms.demonstrations import DemonstrationError, Demonstrations
 from mushroom_loco.algorithms.discriminators import Discriminator, VariationalDiscriminator
-from mushroom_loco.algorithms.gail import GAIL, AdversarialImitation, GAILfO
+from mushroom_loco.algorithms.gail import AMP, AMP_BCE, GAIL, AdversarialImitation, GAILfO
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
@@ -16,10 +18,13 @@ from mushroom_loco.algorithms.rollout_storage import RolloutStorage
 from mushroom_loco.algorithms.vail import VAIL, VAILfO
 
 __all__ = [
+    "AMP",
+    "AMP_BCE",
     "GAIL",
+    "PRESETS",
     "VAIL",
     "AdversarialImitation",
-    "AdversarialRewardModel",
+    "AdversarialComponent",
     "BatchedPPO",
     "CheckpointError",
     "DemonstrationError",
@@ -34,4 +39,5 @@ __all__ = [
     "TransitionFeatures",
     "VAILfO",
     "VariationalDiscriminator",
+    "preset",
 ]

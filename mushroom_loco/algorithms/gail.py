@@ -2,8 +2,11 @@
 
 GAIL: Ho & Ermon, "Generative Adversarial Imitation Learning", 2016 — discriminator on (s, a).
 GAILfO: Torabi et al., "Generative Adversarial Imitation from Observation", 2018 — on (s, s').
+AMP (Peng et al. 2021) on (s, s') with its least-squares preset, and ``AMP_BCE`` (MimicKit's form).
 ``AdversarialImitation`` is the shared agent: a policy optimizer whose rewards the adversarial
-reward model replaces before every fit; VAIL/VAILfO (``vail.py``) swap in the bottleneck.
+component replaces before every fit; VAIL/VAILfO (``vail.py``) swap in the bottleneck. A class is
+its features (state-action or state-only), its bottleneck and its preset (``adversarial.presets``),
+the discriminator's defaults when none is given.
 """
 
 from __future__ import annotations
@@ -17,9 +20,11 @@ from mushroom_rl.core import Agent, MDPInfo
 from mushroom_rl.utils.dataset import parse_dataset
 
 from mushroom_loco.algorithms.adversarial import (
-    AdversarialRewardModel,
+    AdversarialComponent,
     DiscriminatorConfig,
+    ExpertSamples,
     TransitionFeatures,
+    preset,
 )
 from mushroom_loco.algorithms.checkpoint import (
     load_checkpoint,
@@ -52,13 +57,15 @@ class AdversarialImitation(Agent):
         demonstrations (Demonstrations, None): expert observation pairs (and actions for the
             state-action variants); None only for a loaded agent that will not train further;
         policy_optimizer (PolicyOptimizerConfig, None): TRPO (default) or PPO settings;
-        discriminator (DiscriminatorConfig, None): discriminator and reward settings;
+        discriminator (DiscriminatorConfig, None): discriminator and reward settings (None: the
+            class's preset);
         obs_mask (np.ndarray, None): bool mask of the observation parts the discriminator sees;
         seed (int, None): seeds the minibatch and label-noise generator.
     """
 
     state_only: ClassVar[bool] = False
     variational: ClassVar[bool] = False
+    preset: ClassVar[str] = "GAIL"
 
     def __init_subclass__(cls, **kwargs) -> None:
         super().__init_subclass__(**kwargs)
@@ -74,16 +81,19 @@ class AdversarialImitation(Agent):
         seed: int | None = None,
     ) -> None:
         self.policy_config = policy_optimizer or PolicyOptimizerConfig()
-        self.discriminator_config = discriminator or DiscriminatorConfig()
+        self.discriminator_config = discriminator or preset(self.preset)
         self.optimizer = build_policy_optimizer(mdp_info, self.policy_config)
         obs_dim = mdp_info.observation_space.shape[0]
         act_dim = mdp_info.action_space.shape[0]
         self.features = TransitionFeatures(obs_dim, act_dim, self.state_only, obs_mask)
-        self.reward_model = AdversarialRewardModel(
-            self.features.size, self.discriminator_config, self.variational
-        )
         self.demonstrations = demonstrations
-        self._expert_inputs = self._check_demonstrations(demonstrations, obs_dim)
+        expert_inputs = self._check_demonstrations(demonstrations, obs_dim)
+        self.reward_model = AdversarialComponent(
+            self.features.size,
+            self.discriminator_config,
+            None if expert_inputs is None else ExpertSamples(expert_inputs),
+            self.variational,
+        )
         self._rng = np.random.default_rng(seed)
         self.n_fits = 0
         self.deterministic = False
@@ -118,13 +128,13 @@ class AdversarialImitation(Agent):
 
     def fit(self, dataset: list, **info) -> None:
         """Train the discriminator (every ``fit_every``-th call), relabel rewards, fit the policy."""
-        if self._expert_inputs is None:
+        if self.reward_model.positives is None:
             raise DemonstrationError("this agent has no demonstrations; pass them to load() to keep training")
         states, actions, env_rewards, next_states, _, _ = parse_dataset(dataset)
-        inputs = self.features(states, actions, next_states)
+        inputs = self.features(states, self.applied(actions), next_states)
         log: dict = {"fit": self.n_fits}
         if self.n_fits % self.discriminator_config.fit_every == 0:
-            log.update(self.reward_model.train(inputs, self._expert_inputs, self._rng))
+            log.update(self.reward_model.train(inputs, self._rng))
         imitation = self.reward_model.reward(inputs)
         w = self.discriminator_config.env_reward_fraction
         rewards = (1.0 - w) * imitation + w * env_rewards
@@ -134,15 +144,20 @@ class AdversarialImitation(Agent):
         self.fit_log.append(log)
         self.n_fits += 1
 
+    def applied(self, actions: np.ndarray) -> np.ndarray:
+        """The actions as the env applies them (clipped to its action space), which is what the
+        expert's recorded actions are; the raw Gaussian draws only with ``clip_actions=False``."""
+        if not self.discriminator_config.clip_actions or self.state_only:
+            return actions
+        space = self.mdp_info.action_space
+        return np.clip(actions, space.low, space.high)
+
     def discriminator_output(
         self, states: np.ndarray, actions: np.ndarray | None, next_states: np.ndarray
     ) -> np.ndarray:
         """D(x) ∈ (0, 1) of transitions (expert-likeness), for analysis and tests."""
-        with torch.no_grad():
-            logits, _ = self.reward_model.discriminator(
-                torch.as_tensor(self.features(states, actions, next_states)), sample=False
-            )
-        return torch.sigmoid(logits).numpy()
+        logits = self.reward_model.logits(self.features(states, actions, next_states))
+        return torch.sigmoid(torch.as_tensor(logits)).numpy()
 
     # saving ----------------------------------------------------------------------------------
     def save(self, path: str | Path, full_save: bool = False) -> Path:
@@ -172,7 +187,7 @@ class AdversarialImitation(Agent):
             mdp_info_from_state(payload["mdp_info"]),
             demonstrations,
             policy_optimizer=PolicyOptimizerConfig(**payload["policy_config"]),
-            discriminator=DiscriminatorConfig(**payload["discriminator_config"]),
+            discriminator=DiscriminatorConfig.from_dict(payload["discriminator_config"]),
             obs_mask=payload["obs_mask"].numpy(),
         )
         load_policy_optimizer_state(agent.optimizer, payload["policy_optimizer"])
@@ -193,3 +208,18 @@ class GAILfO(AdversarialImitation):
     """Discriminator on (s, s'): imitation from observation, no expert actions needed."""
 
     state_only = True
+    preset = "GAILfO"
+
+
+class AMP(AdversarialImitation):
+    """Adversarial motion priors on (s, s'), least squares (Peng 2021; AMP_for_hardware)."""
+
+    state_only = True
+    preset = "AMP"
+
+
+class AMP_BCE(AdversarialImitation):  # noqa: N801  (the method's name)
+    """AMP on (s, s') in MimicKit's BCE form."""
+
+    state_only = True
+    preset = "AMP_BCE"

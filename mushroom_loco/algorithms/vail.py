@@ -13,6 +13,7 @@ class VAIL(AdversarialImitation):
 
     state_only = False
     variational = True
+    preset = "VAIL"
 
 
 class VAILfO(AdversarialImitation):
@@ -20,3 +21,4 @@ class VAILfO(AdversarialImitation):
 
     state_only = True
     variational = True
+    preset = "VAILfO"

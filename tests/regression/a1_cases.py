@@ -34,6 +34,10 @@ EXPERIMENT = dict(  # a tiny thesis experiment: GAILfO-TRPO on 2 worlds, 3 epoch
     disc_hidden="32",
     disc_batch_size=128,
     disc_fit_every=1,
+    # the discriminator as before issue 14 (adversarial.LEGACY): the record predates its fixes
+    disc_max_steps=0,
+    disc_statistics="every_fit",
+    disc_clip_actions=False,
     seed=4,
 )
 N_STEPS = 250

@@ -5,8 +5,9 @@ checkpoint in the format of the time. ``python tests/regression/adversarial_case
 ``tests/data/adversarial_regression.npz`` and ``tests/data/legacy_checkpoints/``; run it only
 for an intended change of behaviour, and say so in the commit.
 
-``LEGACY`` holds the discriminator options that reproduce the behaviour of before the redesign
-(the redesign's defaults fix two findings of issue 14 and so differ on purpose).
+Recorded before the redesign; replayed with ``mushroom_loco.algorithms.adversarial.LEGACY``, the
+options that reproduce the behaviour of before it (the redesign's defaults fix two findings of
+issue 14 and so differ on purpose).
 """
 
 from __future__ import annotations
@@ -22,7 +23,6 @@ RECORD = DATA / "adversarial_regression.npz"
 CHECKPOINTS = DATA / "legacy_checkpoints"
 ALGORITHMS = ("GAIL", "GAILfO", "VAIL", "VAILfO")
 N_FITS = 3
-LEGACY: dict = {}  # filled by the redesign: the options that select the old behaviour
 
 
 def point_mass_data(seed: int, n_episodes: int) -> list:
