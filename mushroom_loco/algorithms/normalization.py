@@ -38,14 +38,15 @@ class RunningStandardizer(nn.Module):
 
 
 class MeanAbsNormalizer(nn.Module):
-    """x ↦ x / (mean|x| + eps), the running mean of |x| per feature, no centering: ADD's
-    normalizer (Zhang et al. 2025), under which the zero vector, its positive sample, stays zero."""
+    """x ↦ x / max(mean|x|, floor), the running mean of |x| per feature, no centering: ADD's
+    normalizer (Zhang et al. 2025; MimicKit floors it at 1e-4), under which the zero vector, its
+    positive sample, stays exactly zero."""
 
-    def __init__(self, size: int, eps: float = 1e-8, clip: float = 10.0) -> None:
+    def __init__(self, size: int, floor: float = 1e-4, clip: float = 10.0) -> None:
         super().__init__()
         self.register_buffer("mean_abs", torch.ones(size, dtype=torch.float64))
         self.register_buffer("count", torch.zeros((), dtype=torch.float64))
-        self.eps = eps
+        self.floor = floor
         self.clip = clip
 
     @torch.no_grad()
@@ -62,7 +63,7 @@ class MeanAbsNormalizer(nn.Module):
         self.count.copy_(total)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return torch.clamp(x / (self.mean_abs + self.eps).to(x.dtype), -self.clip, self.clip)
+        return torch.clamp(x / torch.clamp(self.mean_abs, min=self.floor).to(x.dtype), -self.clip, self.clip)
 
 
 class NoNormalizer(nn.Module):

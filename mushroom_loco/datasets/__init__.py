@@ -9,6 +9,7 @@ convention (world-frame linear, body-frame angular velocity), optional ``actions
 from .augmentation import augment_yaw, rotate_yaw
 from .format import FORMAT_VERSION, DatasetError, TrajectoryDataset
 from .io import load_dataset, save_dataset
+from .motion_library import MotionLibrary
 from .operations import concatenate, split, train_test_split
 from .resampling import resample
 from .transitions import to_state_actions, to_transitions
@@ -17,6 +18,7 @@ from .validation import finite_difference_velocity, validate, velocity_consisten
 __all__ = [
     "FORMAT_VERSION",
     "DatasetError",
+    "MotionLibrary",
     "TrajectoryDataset",
     "augment_yaw",
     "concatenate",

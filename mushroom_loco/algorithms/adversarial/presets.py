@@ -9,7 +9,12 @@
                                logit regularization 0.01, weight decay 1e-4, reward
                                −2·log(max(1 − D, 1e-4)), replay
   ADD                          MimicKit's ADD: the positive is the zero difference, a mean-|x|
-                               normalizer (zero stays zero), BCE, gradient penalty 2, the same reward
+                               normalizer (zero stays zero), BCE, gradient penalty 2 on both
+                               sides, the same reward
+
+Weight decay is the older MimicKit form (a loss term on the weights; the newer one is SGD's
+weight_decay); step counts are capped (``max_steps``) rather than MimicKit's 2 epochs of
+2 × num_envs minibatches, a strength our small budgets need (issue 14's collapse finding).
 
 What the features are (s, a), (s, s'), a K-frame window or the reference − agent difference and
 where the positives come from is the caller's choice (``positives.py``, ``features.py``); the
@@ -73,7 +78,7 @@ PRESETS.register(
         **_STYLE,
         loss="bce",
         grad_penalty=2.0,
-        grad_penalty_on="agent",
+        grad_penalty_on="both",
         logit_reg=0.01,
         weight_decay=1e-4,
         reward="clipped_log",
