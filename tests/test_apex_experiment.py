@@ -48,6 +48,31 @@ def test_methods_differ_only_in_prior_and_critics(tmp_path):
     assert weights[1] < weights[0]  # the prior decays over the run
 
 
+@pytest.mark.parametrize("method", ["amp", "amp_bce", "add", "deepmimic"])
+def test_adversarial_and_tracking_baselines_run_on_the_go2(method, tmp_path):
+    import torch
+
+    row = experiment(method=method, results_dir=str(tmp_path), disc_hidden="32", **TINY)
+    assert row["env_steps"] == 2 * 2 * 4 * 16 and row["action_prior_weight"] == 0.0
+    assert np.isfinite(row["vel_rms"])
+    run = tmp_path / "0"
+    if method == "deepmimic":
+        assert not (run / "agent_best_discriminator.pt").exists()
+        assert row["mean_reward_imitation"] > 0
+        return
+    assert 0 <= row["disc_acc_expert"] <= 1 and 0 <= row["disc_acc_policy"] <= 1
+    assert row["style_reward"] >= 0 and "mean_reward_style" in row
+    state = torch.load(run / "agent_best_discriminator.pt", weights_only=True)
+    hidden = state["discriminator"]["standardizer.mean_abs" if method == "add" else "standardizer.mean"]
+    assert hidden.shape == ((49,) if method == "add" else (2 * 43,))  # disc_diff; two frames of disc
+    import json
+
+    config = json.loads((run / "config.json").read_text())
+    assert config["discriminator"]["hidden"] == [32]  # the option given
+    expected_loss = {"amp": "least_squares", "amp_bce": "bce", "add": "bce"}[method]
+    assert config["discriminator"]["loss"] == expected_loss  # the rest: the method's preset
+
+
 def test_evaluation_runs_with_the_prior_off():
     env = BatchedLocoEnv("UnitreeGo2.trot", 2, seed=0, n_threads=1, pushes=False)
     env.set_training_progress(action_prior_weight=1.0)
@@ -60,7 +85,7 @@ def test_evaluation_runs_with_the_prior_off():
 
 def test_bad_options_are_refused_before_anything_runs(tmp_path):
     with pytest.raises(KeyError, match="method"):
-        experiment(method="amp", results_dir=str(tmp_path), **TINY)
+        experiment(method="wgan", results_dir=str(tmp_path), **TINY)
     with pytest.raises(ValueError, match="n_envs"):
         experiment(results_dir=str(tmp_path), **{**TINY, "n_envs": 0})
     with pytest.raises(TypeError, match="ppo_lr"):

@@ -30,6 +30,8 @@ class OnPolicyRunner:
             ``info["reward_group_<g>"]``; None: the env's scalar reward as the one group;
         prior_schedule (ActionPriorSchedule, None): APEX's decaying action-prior weight, handed to the
             env's control law each iteration (``TrainingProgress.action_prior_weight``); None: no prior.
+        style (StyleReward, None): a discriminator whose reward fills the group ``style.reward_group``
+            (AMP, ADD); it is updated after every rollout, before the policy.
     """
 
     def __init__(
@@ -39,8 +41,15 @@ class OnPolicyRunner:
         n_steps_per_env: int,
         reward_groups: tuple[str, ...] | None = None,
         prior_schedule: ActionPriorSchedule | None = None,
+        style=None,
     ) -> None:
         self.prior_schedule = prior_schedule
+        self.style = style
+        if style is not None and (reward_groups is None or style.reward_group not in reward_groups):
+            raise ValueError(
+                f"the style reward fills group {style.reward_group!r}, which is not among the reward "
+                f"groups {reward_groups}"
+            )
         self.reward_groups = None if reward_groups is None else tuple(reward_groups)
         n_groups = 1 if self.reward_groups is None else len(self.reward_groups)
         if n_groups != agent.n_groups:
@@ -58,6 +67,8 @@ class OnPolicyRunner:
         self.iteration = 0
         self.obs = env.reset()
         self.critic_obs = self._fresh_critic_obs(self.obs)
+        if style is not None:
+            style.start(env)
         if self.critic_obs.shape[1] != agent.critic_obs_dim:
             raise ValueError(
                 f"the env's critic observation has {self.critic_obs.shape[1]} features, "
@@ -83,6 +94,8 @@ class OnPolicyRunner:
             for _ in range(self.n_steps):
                 actions = self.agent.act(obs, critic_obs)
                 obs, reward, absorbing, info = self.env.step(actions)
+                if self.style is not None:
+                    info[f"reward_group_{self.style.reward_group}"] = self.style.step(info)
                 rewards, critic_obs = self._group_rewards(reward, info), info.get("obs_critic", obs)
                 self.agent.process_step(rewards, absorbing, info["timeout"], critic_obs)
                 reward_sums += rewards.sum(0)
@@ -91,10 +104,14 @@ class OnPolicyRunner:
                     n_episodes += int(done.sum())
                     obs = self.env.reset(done)
                     critic_obs = np.where(done[:, None], self._fresh_critic_obs(obs), critic_obs)
+                    if self.style is not None:
+                        self.style.start(self.env, done)
             collect_time = time.perf_counter() - start
             self.obs, self.critic_obs = obs, critic_obs
             self.agent.compute_returns(critic_obs)
+            style_log = self.style.update() if self.style is not None else {}
             log = self.agent.update()
+            log.update(style_log)
             elapsed = time.perf_counter() - start
             n_samples = self.n_steps * self.n_envs
             self.global_step += n_samples

@@ -8,6 +8,8 @@ N-world face. ``LocoEnv.make(name, n_worlds=N)`` builds the core for N worlds.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import mujoco
 import numpy as np
 from mushroom_rl.core import Environment, MDPInfo
@@ -44,6 +46,8 @@ class LocoEnv(Environment):
         observation_noise (dict, None): {group: {term: std}} noise on live observations;
         observation_scales (dict, None): {group: {term: factor}};
         fall_contact_bodies (tuple[str, ...]): bodies whose contact with the floor is a fall;
+        terminations (tuple, ()): further absorbing conditions, callables of the step's
+            ``StateView`` returning (N,) bool (e.g. ``PoseErrorTermination``);
         hooks (tuple[Hook, ...]): on-reset / interval / after-step pieces;
         timestep (float, 0.001): physics step in s (1 kHz as in the thesis);
         contact_model (str, "fast"): contact/solver settings, see ``contact_models.py``;
@@ -68,6 +72,7 @@ class LocoEnv(Environment):
         observation_noise: dict[str, dict[str, float]] | None = None,
         observation_scales: dict[str, dict[str, float]] | None = None,
         fall_contact_bodies: tuple[str, ...] = (),
+        terminations: tuple[Callable[[StateView], np.ndarray], ...] = (),
         hooks: tuple[Hook, ...] = (),
         timestep: float = 0.001,
         contact_model: str = "fast",
@@ -92,6 +97,7 @@ class LocoEnv(Environment):
             contact_model,
             observation_scales or {},
             tuple(fall_contact_bodies),
+            tuple(terminations),
         )
         self.core = LocoWorlds(pieces, n_worlds, timestep, n_substeps, horizon, seed, n_threads)
         self.robot, self.control, self.goal_space = robot, control, goal

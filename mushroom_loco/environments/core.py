@@ -9,17 +9,18 @@ for it, its own ``MjModel``.
 A step of the worlds in ``mask``: actions are checked and recorded; the control mode sets
 ``ctrl`` once (actuator path) or computes torques before each physics substep (``per_substep``);
 physics runs on ``n_threads`` threads (``mj_step`` releases the GIL); each world's episode step
-advances; ``after_step`` hooks run; the fall check, reward terms and groups are evaluated on a
-``StateView``; ``on_interval`` hooks fire in each world whose own episode clock reaches their
-interval; then the observation groups are computed.
+advances; ``after_step`` hooks run; the fall check (and any further ``terminations``), reward
+terms and groups are evaluated on a ``StateView``; ``on_interval`` hooks fire in each world whose
+own episode clock reaches their interval; then the observation groups are computed.
 """
 
 from __future__ import annotations
 
 import copy
 from collections import deque
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import mujoco
 import numpy as np
@@ -78,6 +79,8 @@ class WorldPieces:
     contact_model: str = "fast"
     observation_scales: dict[str, dict[str, float]] = field(default_factory=dict)
     fall_contact_bodies: tuple[str, ...] = ()  # a contact of these bodies with the floor is a fall
+    # absorbing conditions besides the fall, each (N,) bool of the step's view (e.g. a pose error)
+    terminations: tuple[Callable[[StateView], np.ndarray], ...] = ()
 
 
 class LocoWorlds:
@@ -126,6 +129,8 @@ class LocoWorlds:
         self.fall_check = FallCheck(self.layout, pieces.fall_limits)
         self.initial_state = pieces.initial_state or DefaultPose(self.robot.default_qpos, self.model.nv)
         sizes = observation_sizes(self.robot, self.goal_space.dim)
+        for hook in self.hooks:  # e.g. the number of reference frames a tracking hook publishes
+            sizes = replace(sizes, **hook.observation_sizes())
         self.observations = {
             group: Observation(
                 sizes, tuple(parts), pieces.observation_noise.get(group), pieces.observation_scales.get(group)
@@ -162,6 +167,9 @@ class LocoWorlds:
         self._fall_geoms = self._geoms_of(pieces.fall_contact_bodies) if pieces.fall_contact_bodies else None
         self._floor = self.model.geom("floor").id if self._fall_geoms is not None else -1
         self._view: StateView | None = None
+        self.terminations = tuple(pieces.terminations)
+        # what hooks publish for observation terms, rewards and terminations (by name, filled in bind)
+        self.hook_state: dict[str, object] = {}
 
         self.control.bind(n)
         self.reward.bind(n, len(self.robot.foot_geoms))
@@ -195,6 +203,8 @@ class LocoWorlds:
         return state
 
     def __setstate__(self, state: dict) -> None:
+        state.setdefault("terminations", ())  # snapshots written before terminations and hook state
+        state.setdefault("hook_state", {})
         self.__dict__.update(state)
         if state["models"] is None:
             self.models = [self.model] * self.n_worlds
@@ -244,8 +254,9 @@ class LocoWorlds:
         """Step the worlds of ``mask`` (all by default) with ``actions`` (N, n_act).
 
         Returns (obs (N, d), reward (N,), absorbing (N,), info of (N, ...) arrays). ``absorbing``
-        is a fall only; ``info["timeout"]`` marks worlds whose episode reached the horizon. Rows of
-        worlds outside ``mask`` repeat their state with absorbing and timeout False.
+        is a fall or one of the pieces' ``terminations`` (e.g. a pose error), never a time-out:
+        ``info["timeout"]`` marks worlds whose episode reached the horizon. Rows of worlds outside
+        ``mask`` repeat their state with absorbing and timeout False.
         """
         actions = self.check_action(actions)
         if actions.shape[0] != self.n_worlds:
@@ -279,6 +290,8 @@ class LocoWorlds:
         absorbing = self.fall_check.check(self.qpos[:, self._z], view.rpy)
         if self._fall_geoms is not None:
             absorbing |= self._floor_contacts()
+        for termination in self.terminations:
+            absorbing |= termination(view)
         if mask is not None:
             absorbing &= active
         base_velocity = self.qvel[:, self._base_vel_xy]
@@ -348,6 +361,7 @@ class LocoWorlds:
             self.phase,
             self.datas,
             idx=self._idx,
+            hook_state=self.hook_state,
         )
         return self._view
 

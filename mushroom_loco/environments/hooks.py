@@ -11,7 +11,11 @@ concerned, so each world keeps its own timing:
 
 Hooks may write into the worlds' ``MjData`` (``worlds.datas``) and per-world state
 (``worlds.goal``, ``worlds.phase``); after editing qpos/qvel call ``worlds.refresh(ids)``.
-They read the training progress from ``worlds.progress`` for curricula and schedules.
+They read the training progress from ``worlds.progress`` for curricula and schedules. A hook
+whose state observation terms, rewards or terminations read publishes it in ``bind`` under a
+name in ``worlds.hook_state`` (live views hand it out: ``StateView.published(name)``) and
+declares the term sizes that depend on it in ``observation_sizes`` (e.g. the tracked reference,
+tracking.py).
 """
 
 from __future__ import annotations
@@ -64,6 +68,10 @@ class Hook:
     """Base class; override what you need. ``interval`` (s) enables ``on_interval``."""
 
     interval: float | None = None
+
+    def observation_sizes(self) -> dict[str, int]:
+        """``ObsSizes`` fields that terms reading this hook's state depend on (called before ``bind``)."""
+        return {}
 
     def bind(self, worlds: LocoWorlds) -> None:
         """Called once when the core is built (allocate per-world state here)."""

@@ -22,8 +22,12 @@ Terms (``OBSERVATION_TERMS``):
   phase                sin, cos of 2π·phase (2)
   phase_linear         the phase φ ∈ [0, 1) itself (APEX's phase variable) (1)
   feet_pos_heading     feet sites relative to the base, heading frame, forward kinematics (3·n_feet)
+  feet_pos_base        feet sites relative to the base, base frame (AMP's foot positions) (3·n_feet)
   foot_contacts        foot contact flags (n_feet)
   foot_forces          world-frame foot contact forces (3·n_feet)
+
+Terms that follow a tracked reference (``reference_next_frames``, ``reference_diff_*``) read the
+state a ``ReferenceTracking`` hook publishes and are registered in tracking.py.
 
 The thesis's A1 observation (seed 002, eq. 4.1 plus the goal of eq. 4.3) is ``DEFAULT_PARTS``.
 """
@@ -50,6 +54,7 @@ class ObsSizes:
     n_feet: int
     goal_dim: int
     n_actions: int
+    reference_frames: int = 0  # future frames a tracking hook publishes (``ReferenceTracking``)
 
 
 @dataclass(frozen=True)
@@ -151,6 +156,12 @@ def phase_linear(view: StateView) -> np.ndarray:
 def feet_pos_heading(view: StateView) -> np.ndarray:
     relative = view.site_positions(view.robot.feet) - view.qpos[:, view.layout.base_pos][:, None, :]
     return view.to_heading(relative).reshape(view.n, -1)
+
+
+@observation_term("feet_pos_base", lambda s: 3 * s.n_feet)
+def feet_pos_base(view: StateView) -> np.ndarray:
+    relative = view.site_positions(view.robot.feet) - view.qpos[:, view.layout.base_pos][:, None, :]
+    return view.to_base(relative).reshape(view.n, -1)
 
 
 @observation_term("foot_contacts", lambda s: s.n_feet)

@@ -9,6 +9,12 @@ intervals of one clip), ``gaits`` (pace, pronk, trot and canter as four clips in
 ``MultiGaitReference`` gives gait k the phase interval [k/4, (k+1)/4), drawn per world at reset;
 hold φ in an interval to execute its gait) and ``velocity`` (no reference: commands sampled from
 ranges, resampled every 5 s). ``LocoEnv.make("UnitreeGo2.trot")``.
+
+For adversarial and tracking studies: ``discriminator_features`` adds AMP's quadruped features as the
+group "disc"; ``tracking`` (reference tasks but ``gaits``) tracks the clip in the world as DeepMimic
+and ADD do (tracking.py): the next reference frames join the policy and critic observations, ADD's
+reference − robot differences come as the group "disc_diff", a pose error beyond 0.5 m ends the
+episode, and ``reward_weights="deepmimic"`` gives DeepMimic's imitation reward.
 """
 
 from __future__ import annotations
@@ -30,6 +36,13 @@ from mushroom_loco.environments.reference import ReferenceMotion
 from mushroom_loco.environments.registry import UnknownEnvironmentError, register_environment
 from mushroom_loco.environments.rewards import Reward
 from mushroom_loco.environments.termination import FallLimits
+from mushroom_loco.environments.tracking import (
+    REFERENCE_DIFF_TERMS,
+    PoseErrorTermination,
+    ReferenceTracking,
+    TrackingOptions,
+    deepmimic_reward_groups,
+)
 from mushroom_loco.registry import Registry
 from mushroom_loco.robots import RobotSpec, get_robot
 
@@ -46,6 +59,16 @@ LEGGED_GYM_ACTION_CLIP = 100.0
 # commands scaled as (lin, lin, ang).
 POLICY_TERMS = ("projected_gravity", "goal", "joint_pos_rel", "joint_vel", "last_action")
 CRITIC_TERMS = ("base_lin_vel_body", "base_ang_vel", *POLICY_TERMS)
+# AMP's quadruped discriminator features (AMP_for_hardware's get_amp_observations, 43 for the Go2)
+DISCRIMINATOR_TERMS = (
+    "joint_pos",
+    "feet_pos_base",
+    "base_lin_vel_body",
+    "base_ang_vel",
+    "joint_vel",
+    "base_height",
+)
+REWARD_WEIGHTS = ("paper", "code", "deepmimic")  # APEX Table 4, the APEX authors' code, DeepMimic
 OBS_SCALES = {
     "goal": np.array([2.0, 2.0, 0.25]),
     "joint_vel": 0.05,
@@ -141,7 +164,9 @@ class UnitreeGo2(LocoEnv):
 
     Args:
         task (str, "trot"): one of ``GO2_TASKS``;
-        reward_weights (str, "paper"): "paper" (Table 4) or "code" (the authors' go2_config.py);
+        reward_weights (str, "paper"): "paper" (Table 4), "code" (the authors' go2_config.py) or
+            "deepmimic" (DeepMimic's imitation terms as the group "imitation", per step, beside
+            the paper's task group; needs ``tracking``);
         randomization (RandomizationRanges | None, APEX_RANDOMIZATION): per-world parameters redrawn
             at every reset; None switches domain randomization off;
         pushes (VelocityPush | bool, True): True: APEX's pushes (every 5 s, ±2.0 m/s xy, ±1.5 rad/s
@@ -154,8 +179,17 @@ class UnitreeGo2(LocoEnv):
         pd_law (str, "python"): how the PD + prior law runs at each substep: in Python from each
             substep's state (explicit, as APEX's simulator) or as MuJoCo affine actuators (faster; its
             damping term is integrated implicitly under implicitfast, see ``PDControl``);
+        discriminator_features (bool, False): add the observation group "disc" (``DISCRIMINATOR_TERMS``,
+            unscaled) in ``info["obs_disc"]`` and through ``obs_from_state(..., group="disc")``;
+        tracking (bool | TrackingOptions, False): track the reference clip (True: ``TrackingOptions()``):
+            ``reference_next_frames`` at the end of the policy and critic observations, the group
+            "disc_diff" (``REFERENCE_DIFF_TERMS``) and, unless ``max_pose_error`` is None, the
+            pose-error termination; reference tasks only, and not ``gaits``;
         observation_noise (dict, None): {group: {term: std}}; none by default;
         **kwargs: passed to ``LocoEnv`` (seed, n_worlds, horizon, ...).
+
+    ``reference`` is the task's ``ReferenceMotion`` hook (None for ``velocity``) and ``tracking`` its
+    ``ReferenceTracking`` (None unless ``tracking``).
     """
 
     def __init__(
@@ -168,6 +202,8 @@ class UnitreeGo2(LocoEnv):
         commands: VelocityCommand | None = None,
         pd_law: str = "python",
         gait_switch_interval: float | None = None,
+        discriminator_features: bool = False,
+        tracking: bool | TrackingOptions = False,
         **kwargs,
     ) -> None:
         spec = get_robot("go2")
@@ -199,34 +235,76 @@ class UnitreeGo2(LocoEnv):
             hooks.append(reference)
         else:
             hooks.append(CommandResampler(interval=5.0))
+        tracker = self._tracker(task, reference, tracking, reward_weights)
+        if tracker is not None:
+            hooks.append(tracker)  # after the reference: it reads the advanced frame
         if randomization is not None:
             hooks.append(ModelRandomizer(randomization, redraw="reset"))
         if pushes:
             hooks.append(VelocityPush() if pushes is True else pushes)
         policy = POLICY_TERMS + (("phase_linear",) if reference is not None else ())
         critic = CRITIC_TERMS + (("phase_linear",) if reference is not None else ())
-        self.reference = reference
+        groups = {"critic": critic}
+        terminations = ()
+        if discriminator_features:
+            groups["disc"] = DISCRIMINATOR_TERMS
+        if tracker is not None:
+            policy += ("reference_next_frames",)
+            groups["critic"] = critic + ("reference_next_frames",)
+            groups["disc_diff"] = REFERENCE_DIFF_TERMS
+            if tracker.options.max_pose_error is not None:
+                terminations = (PoseErrorTermination(tracker.options.max_pose_error),)
+        self.reference, self.tracking = reference, tracker
         kwargs.setdefault("timestep", 0.005)
         kwargs.setdefault("n_substeps", 4)
         kwargs.setdefault("horizon", 1000)
         control_dt = kwargs["timestep"] * kwargs["n_substeps"]
+        if reward_weights == "deepmimic":  # APEX's task group (× dt) beside DeepMimic's per-step imitation
+            task_group = scaled_by(reward_groups("paper", reference), control_dt)["task"]
+            reward = Reward(groups={"task": task_group, **deepmimic_reward_groups()})
+        else:
+            reward = Reward(groups=scaled_by(reward_groups(reward_weights, reference), control_dt))
         super().__init__(
             robot=robot,
             control=PDControl(robot, action_scale=0.25, law=pd_law, action_clip=LEGGED_GYM_ACTION_CLIP),
             goal=commands if commands is not None else VelocityCommand(),
             fall_limits=GO2_FALL_LIMITS,
             initial_state=DefaultPose(robot.default_qpos, robot.nv),
-            reward=Reward(groups=scaled_by(reward_groups(reward_weights, reference), control_dt)),
+            reward=reward,
             observation_parts=policy,
-            observation_groups={"critic": critic},
+            observation_groups=groups,
             observation_scales={
                 "policy": {k: v for k, v in OBS_SCALES.items() if k in policy},
                 "critic": {k: v for k, v in OBS_SCALES.items() if k in critic},
             },
             fall_contact_bodies=GO2_FALL_BODIES,
+            terminations=terminations,
             hooks=tuple(hooks),
             **kwargs,
         )
+
+    @staticmethod
+    def _tracker(
+        task: str, reference: ReferenceMotion | None, tracking: bool | TrackingOptions, reward_weights: str
+    ) -> ReferenceTracking | None:
+        """The tracking hook the options ask for, or a ValueError that says why there can be none."""
+        if reward_weights not in REWARD_WEIGHTS:
+            raise ValueError(f"unknown reward weights {reward_weights!r}; expected one of {REWARD_WEIGHTS}")
+        if not isinstance(tracking, bool | TrackingOptions):
+            raise ValueError(f"tracking must be a bool or TrackingOptions, got {tracking!r}")
+        if reward_weights == "deepmimic" and tracking is False:
+            raise ValueError(
+                "reward_weights='deepmimic' compares the robot with its tracked reference: pass tracking=True"
+            )
+        if tracking is False:
+            return None
+        if reference is None:
+            raise ValueError(
+                f"tracking needs a reference clip; the {task!r} task has none (velocity commands only)"
+            )
+        if isinstance(reference, MultiGaitReference):
+            raise ValueError(f"tracking follows one clip; the {task!r} task switches between several")
+        return ReferenceTracking(reference, TrackingOptions() if tracking is True else tracking)
 
     @classmethod
     def generate(cls, task: str = "trot", *args, **kwargs) -> UnitreeGo2:

@@ -80,6 +80,13 @@ class BatchedLocoEnv:
     ) -> None:
         self.env.set_training_progress(global_step, iteration, action_prior_weight)
 
+    def observe(self, group: str = "policy") -> np.ndarray:
+        """(N, dim) of observation group ``group`` at the worlds' current states, noise-free (what a
+        learner needs right after a reset, e.g. a discriminator's first frame)."""
+        if group not in self.core.observations:
+            raise ValueError(f"no observation group {group!r}; the env has {sorted(self.core.observations)}")
+        return self.core.observations[group](self.core.view())
+
     def world_data(self, i: int) -> mujoco.MjData:
         """The MjData of world i (for rendering or contact queries)."""
         return self.core.datas[i]

@@ -8,7 +8,7 @@ contacts) are computed once per view, on first use, so a term that nobody asks f
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -61,7 +61,9 @@ class StateView:
         phase (np.ndarray, None): (N,) gait/reference phase in [0, 1);
         datas (Sequence[MjData], None): the worlds' data (live views): kinematics, contacts, forces;
         contacts (np.ndarray, None): (N, n_feet) foot contact flags, for dataset views;
-        idx (LayoutSlices, None): ``LayoutSlices.of(layout)``, passed in by callers that keep one.
+        idx (LayoutSlices, None): ``LayoutSlices.of(layout)``, passed in by callers that keep one;
+        hook_state (Mapping[str, object], None): what hooks published for terms, by name (live
+            views: ``LocoWorlds.hook_state``, e.g. the tracked reference); see ``published``.
     """
 
     def __init__(
@@ -78,6 +80,7 @@ class StateView:
         datas: Sequence[mujoco.MjData] | None = None,
         contacts: np.ndarray | None = None,
         idx: LayoutSlices | None = None,
+        hook_state: Mapping[str, object] | None = None,
     ) -> None:
         self.layout, self.robot, self.model = layout, robot, model
         self.idx = idx if idx is not None else LayoutSlices.of(layout)
@@ -85,6 +88,7 @@ class StateView:
         self._action, self._previous_action, self._phase = action, previous_action, phase
         self.datas = datas
         self._contacts = contacts
+        self._hook_state = hook_state or {}
         self._cache: dict[str, np.ndarray] = {}
 
     @property
@@ -109,6 +113,10 @@ class StateView:
     @property
     def phase(self) -> np.ndarray:
         return self.require("phase (set by a phase hook)", self._phase)
+
+    def published(self, name: str):
+        """What a hook published under ``name`` (live views; e.g. ``ReferenceTracking``)."""
+        return self.require(f"{name!r} (published by a hook of a live env)", self._hook_state.get(name))
 
     def cached(self, key: str, compute) -> np.ndarray:
         if key not in self._cache:

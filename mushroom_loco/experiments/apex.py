@@ -1,6 +1,9 @@
 """The APEX study (seed 000): multi-critic PPO with a decaying action prior on the Go2, against
-motion imitation (same rewards and critics, no prior) and the single-critic ablation (appendix
-A.6), as one experiment function for experiment_launcher.
+motion imitation (same rewards and critics, no prior), the single-critic ablation (appendix
+A.6), and the adversarial baselines on the same clips, DR and task/regularization rewards: AMP
+(least squares; MimicKit's BCE form) and ADD (MimicKit's tracking form: reference − agent
+differences, the next reference frames observed, pose-error termination), plus a DeepMimic-style
+tracking baseline (exp-of-error rewards); one experiment function for experiment_launcher.
 
     python -m mushroom_loco.experiments.apex --env_name UnitreeGo2.trot --method apex --seed 0
 
@@ -15,8 +18,17 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
+import torch
 
 from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
+from mushroom_loco.algorithms.adversarial import (
+    AdversarialComponent,
+    DiscriminatorConfig,
+    MotionLibrarySamples,
+    ZeroSamples,
+    preset_with_changes,
+)
+from mushroom_loco.algorithms.adversarial.batched import StateFeatures, StyleReward
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
 from mushroom_loco.environments.randomization import APEX_RANDOMIZATION
@@ -29,22 +41,74 @@ from mushroom_loco.registry import Registry
 
 @dataclass(frozen=True)
 class Method:
-    """What distinguishes APEX from its baselines: the action prior and the number of critics."""
+    """What distinguishes APEX from its baselines: the action prior, the number of critics, and
+    where the imitation reward comes from (the env's terms, or a discriminator ``adversarial`` on
+    the observation group ``features``, K = ``n_frames`` frames per sample); ``tracking`` turns on
+    the env's reference tracking (future frames observed, pose-error termination)."""
 
     prior: bool
     multi_critic: bool
+    adversarial: str | None = None  # a preset of adversarial.PRESETS
+    features: str = "disc"
+    n_frames: int = 2
+    tracking: bool = False
+    reward_weights: str | None = None  # overrides the experiment's reward_weights
 
 
 METHODS: Registry[Method] = Registry("APEX method")
 METHODS.register("apex", Method(prior=True, multi_critic=True))
 METHODS.register("motion_imitation", Method(prior=False, multi_critic=True))
 METHODS.register("single_critic", Method(prior=True, multi_critic=False))
+METHODS.register("amp", Method(prior=False, multi_critic=True, adversarial="AMP"))
+METHODS.register("amp_bce", Method(prior=False, multi_critic=True, adversarial="AMP_BCE"))
+METHODS.register(
+    "add",
+    Method(prior=False, multi_critic=True, adversarial="ADD", features="disc_diff", n_frames=1, tracking=True),
+)
+METHODS.register("deepmimic", Method(prior=False, multi_critic=True, tracking=True, reward_weights="deepmimic"))
 REWARD_GROUPS = ("task", "imitation")
+STYLE_GROUPS = ("task", "style")  # the style reward in the imitation group's place
 BEST_METRICS = {"vel_rms": "min", "height_rms": "min", "episode_length": "max"}
 # n_epochs is not among them: the prior schedule is defined on the fraction of the whole run
 RESUMABLE_KEYS = ("checkpoint_every", "torch_threads", "results_dir")
 
-HYPER_PARAMETERS = HyperParameters({"ppo_": PPOConfig(reward_group_weights=(0.5, 0.5))})
+HYPER_PARAMETERS = HyperParameters(
+    {"ppo_": PPOConfig(reward_group_weights=(0.5, 0.5)), "disc_": DiscriminatorConfig()}
+)
+
+
+def discriminator_config(method: Method, hyper: dict) -> DiscriminatorConfig | None:
+    """The method's preset with the ``disc_`` options that differ from their defaults applied."""
+    if method.adversarial is None:
+        return None
+    return preset_with_changes(method.adversarial, HYPER_PARAMETERS.config("disc_", hyper))
+
+
+def reference_library(core):
+    """A ``MotionLibrary`` of the env's reference clip(s), clamped at their ends (the clips are
+    not cyclic; see ``datasets.MotionLibrary``)."""
+    from mushroom_loco.datasets import MotionLibrary
+
+    hooks = [h for h in core.hooks if hasattr(h, "clips") or hasattr(h, "clip")]
+    if not hooks:
+        raise ValueError("an adversarial method needs an env with a reference clip (a Go2 reference task)")
+    clips = getattr(hooks[0], "clips", None) or (hooks[0].clip,)
+    return MotionLibrary(list(clips), loop=False)
+
+
+def style_reward(method: Method, config: DiscriminatorConfig, env, seed: int) -> StyleReward:
+    """The discriminator of an adversarial method on a batched env: AMP's positives are K-frame
+    windows of the reference clips' features by the env's own terms, ADD's the zero difference."""
+    size = env.core.observations[method.features].dim * method.n_frames
+    if method.features == "disc_diff":
+        positives = ZeroSamples(size)
+    else:
+        positives = MotionLibrarySamples(
+            reference_library(env.core), StateFeatures(env.core, method.features), method.n_frames
+        )
+    component = AdversarialComponent(size, config, positives)
+    # per second like every Go2 reward (APEX's weights are × dt)
+    return StyleReward(component, method.features, method.n_frames, "style", env.core.dt, seed=seed)
 
 
 class OnPolicyTrainer:
@@ -78,7 +142,14 @@ class OnPolicyTrainer:
         return {"training_progress": self.runner.env.core.progress.state_dict()}
 
     def save_agent(self, path: Path) -> None:
+        """The policy (``BatchedPPO.load``), and beside it the discriminator of an adversarial
+        method (``<name>_discriminator.pt``, a state dict)."""
         self.runner.agent.save(path)
+        if self.runner.style is not None:
+            from mushroom_loco.utils.files import atomic_path
+
+            with atomic_path(path.with_name(f"{path.stem}_discriminator.pt")) as tmp:
+                torch.save(self.runner.style.component.state_dict(), tmp)
 
 
 def _episode_reward_sums(core) -> dict[str, float]:
@@ -118,7 +189,7 @@ def experiment(
 
     Args:
         env_name: a Go2 task with a reference (UnitreeGo2.trot | pace | pronk | canter | multi | gaits);
-        method: apex | motion_imitation | single_critic (``METHODS``);
+        method: apex | motion_imitation | single_critic | amp | amp_bce | add | deepmimic (``METHODS``);
         prior_kind: exponential | cosine | discrete (``ActionPriorSchedule``, on the fraction of this
             run's iterations);
         n_epochs: epochs of the run (each: PPO iterations, an evaluation, a metrics.csv row);
@@ -139,7 +210,9 @@ def experiment(
         seed: seed of torch, numpy and the worlds' generators; the run writes <results_dir>/<seed>/;
         results_dir: folder of the runs, one subfolder per seed;
         options: PPO hyper-parameters ``ppo_<field>`` of ``PPOConfig`` (APEX Table 3 by default; the
-            critics' weights 0.5, 0.5, or 1 for single_critic) and labels (recorded only).
+            critics' weights 0.5, 0.5, or 1 for single_critic), the adversarial methods'
+            ``disc_<field>`` of ``DiscriminatorConfig`` (left at their defaults: the method's preset)
+            and labels (recorded only).
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
     hyper, labels = HYPER_PARAMETERS.split(options)
@@ -157,10 +230,16 @@ def experiment(
     config = HYPER_PARAMETERS.config("ppo_", hyper)
     if not chosen.multi_critic and "ppo_reward_group_weights" not in options:
         config = replace(config, reward_group_weights=(1.0,))
+    disc_config = discriminator_config(chosen, hyper)
     schedule = ActionPriorSchedule(prior_kind, total_iterations=max(n_epochs, 1) * n_iterations_per_epoch)
     runner_files = ExperimentRunner(
         Path(results_dir) / str(seed),
-        {**arguments, **hyper, "labels": labels},
+        {
+            **arguments,
+            **hyper,
+            "labels": labels,
+            **({"discriminator": disc_config.to_dict()} if disc_config else {}),
+        },
         n_epochs,
         checkpoint_every,
         best_metric,
@@ -172,10 +251,14 @@ def experiment(
     trainer = runner_files.begin(seed, torch_threads)
     if trainer is None:
         env_kwargs = dict(
-            reward_weights=reward_weights,
+            reward_weights=chosen.reward_weights or reward_weights,
             randomization=APEX_RANDOMIZATION if randomization else None,
             pd_law=pd_law,
         )
+        if chosen.tracking:
+            env_kwargs["tracking"] = True
+        if chosen.adversarial is not None and chosen.features == "disc":
+            env_kwargs["discriminator_features"] = True
         env = BatchedLocoEnv(
             env_name, n_envs, seed=seed, n_threads=physics_threads, pushes=pushes, **env_kwargs
         )
@@ -189,12 +272,15 @@ def experiment(
         )
         critic_dim = env.core.observations["critic"].dim
         agent = BatchedPPO(env.info, config, critic_obs_dim=critic_dim, seed=seed)
+        style = style_reward(chosen, disc_config, env, seed) if disc_config else None
+        groups = (STYLE_GROUPS if style else REWARD_GROUPS) if chosen.multi_critic else None
         runner = OnPolicyRunner(
             env,
             agent,
             n_steps_per_env,
-            reward_groups=REWARD_GROUPS if chosen.multi_critic else None,
+            reward_groups=groups,
             prior_schedule=schedule if chosen.prior else None,
+            style=style,
         )
         trainer = OnPolicyTrainer(runner, TrackingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
     return runner_files.run(trainer, log=_log)

@@ -17,6 +17,8 @@ import numpy as np
 from mushroom_rl.core import Core
 
 from mushroom_loco.algorithms import (
+    AMP,
+    AMP_BCE,
     GAIL,
     VAIL,
     AdversarialImitation,
@@ -25,6 +27,7 @@ from mushroom_loco.algorithms import (
     GAILfO,
     VAILfO,
 )
+from mushroom_loco.algorithms.adversarial import preset_with_changes
 from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig
 from mushroom_loco.algorithms.vector_core import VectorCore, check_step_counts
 from mushroom_loco.datasets import load_dataset, save_dataset
@@ -47,7 +50,7 @@ __all__ = [
 ]
 
 ALGORITHMS: Registry[type[AdversarialImitation]] = Registry("algorithm")
-for _algo in (GAIL, GAILfO, VAIL, VAILfO):
+for _algo in (GAIL, GAILfO, VAIL, VAILfO, AMP, AMP_BCE):
     ALGORITHMS.register(_algo.__name__, _algo)
 BEST_METRICS = ("R_stochastic", "R_deterministic")
 
@@ -86,7 +89,8 @@ def experiment(
 
     Args:
         env_name: a registered env (``mushroom-loco envs``), e.g. UnitreeA1.8dir.torque;
-        algorithm: GAIL | GAILfO | VAIL | VAILfO (``ALGORITHMS``);
+        algorithm: GAIL | GAILfO | VAIL | VAILfO | AMP | AMP_BCE (``ALGORITHMS``; the AMP pair on
+            (s, s') with their presets, ``adversarial.presets``);
         dataset_path: demonstrations (.npz); empty: generate them with the MPC expert for the
             task's directions (written to the run folder as expert.npz);
         expert_backend: simulator of the MPC expert when generating: mujoco | pybullet;
@@ -105,8 +109,9 @@ def experiment(
         seed: seed of torch, numpy and the worlds' generators; the run writes <results_dir>/<seed>/;
         results_dir: folder of the runs, one subfolder per seed;
         options: the hyper-parameters ``policy_<field>`` of ``PolicyOptimizerConfig`` and
-            ``disc_<field>`` of ``DiscriminatorConfig``, the thesis's values by default
-            (``HYPER_PARAMETERS``; layer sizes as comma-separated strings); any other keyword (e.g.
+            ``disc_<field>`` of ``DiscriminatorConfig``, the thesis's values by default; a ``disc_``
+            option left at its default takes the algorithm's preset value (the AMP pair's differ;
+            config.json records the effective ``discriminator``) (``HYPER_PARAMETERS``; layer sizes as comma-separated strings); any other keyword (e.g.
             grid=..., task=... from a launcher's ``key__`` folders) is a label, only recorded in
             config.json.
     """
@@ -114,6 +119,7 @@ def experiment(
     hyper, labels = HYPER_PARAMETERS.split(options)
     policy_config, disc_config = (HYPER_PARAMETERS.config(prefix, hyper) for prefix in ("policy_", "disc_"))
     algo = ALGORITHMS.get(algorithm)
+    disc_config = preset_with_changes(algo.preset, disc_config)
     if best_metric not in BEST_METRICS:
         raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
     check_counts(
@@ -130,7 +136,7 @@ def experiment(
     check_step_counts(n_steps_per_epoch, n_steps_per_fit, n_envs, steps_name="n_steps_per_epoch")
     runner = ExperimentRunner(
         Path(results_dir) / str(seed),
-        {**arguments, **hyper, "labels": labels},
+        {**arguments, **hyper, "labels": labels, "discriminator": disc_config.to_dict()},
         n_epochs,
         checkpoint_every,
         best_metric,

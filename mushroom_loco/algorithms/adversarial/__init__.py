@@ -10,7 +10,7 @@ from mushroom_loco.algorithms.adversarial.positives import (
     PositiveSamples,
     ZeroSamples,
 )
-from mushroom_loco.algorithms.adversarial.presets import PRESETS, preset
+from mushroom_loco.algorithms.adversarial.presets import PRESETS, preset, preset_with_changes
 from mushroom_loco.algorithms.adversarial.replay import ReplayBuffer
 from mushroom_loco.algorithms.adversarial.rewards import REWARDS
 
@@ -31,4 +31,5 @@ __all__ = [
     "bernoulli_entropy",
     "gradient_penalty",
     "preset",
+    "preset_with_changes",
 ]

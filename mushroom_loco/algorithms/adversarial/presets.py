@@ -94,3 +94,12 @@ def preset(name: str, **overrides) -> DiscriminatorConfig:
     if unknown:
         raise TypeError(f"unknown discriminator options {unknown}; expected some of {sorted(known)}")
     return replace(PRESETS.get(name), **overrides)
+
+
+def preset_with_changes(name: str, config: DiscriminatorConfig) -> DiscriminatorConfig:
+    """The preset ``name`` with the fields of ``config`` that differ from ``DiscriminatorConfig()``'s
+    defaults: how an experiment's ``disc_`` options apply (experiment_launcher passes every option,
+    so an option left at its default means "the method's preset value")."""
+    defaults = DiscriminatorConfig()
+    changed = {f.name: getattr(config, f.name) for f in fields(config) if getattr(config, f.name) != getattr(defaults, f.name)}
+    return replace(PRESETS.get(name), **changed)
