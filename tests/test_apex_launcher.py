@@ -42,7 +42,8 @@ def load_launcher():
         ),
         ("schedules", 3, ["gait___trot/prior_kind___discrete/method___apex", "--prior_kind cosine"]),
         ("multi_gait", 2, ["--env_name UnitreeGo2.gaits", "gait___gaits/method___motion_imitation"]),
-        ("all", 17, ["grid___schedules/", "grid___table2/", "grid___multi_gait/"]),
+        ("adversarial", 10, ["gait___pace/method___amp_bce", "--method add", "--method deepmimic"]),
+        ("all", 27, ["grid___schedules/", "grid___table2/", "grid___multi_gait/", "grid___adversarial/"]),
     ],
 )
 def test_test_mode_writes_a_slurm_script_per_run_and_submits_nothing(

@@ -7,7 +7,9 @@
     python launchers/apex_go2/launcher.py --grid table2 --local --only gait=trot --no-timestamp
 
 Grids: ``table2`` the gaits trot, pace, pronk, canter × APEX, motion imitation (no prior) and the
-single-critic ablation (A.6); ``schedules`` the action prior's decay (exponential, cosine,
+single-critic ablation (A.6); ``adversarial`` trot and pace × APEX, AMP (least squares), AMP
+(MimicKit's BCE), ADD and the DeepMimic tracking baseline (same clips, DR and task/regularization
+rewards: the paper's fair AMP); ``schedules`` the action prior's decay (exponential, cosine,
 discrete; APEX, trot); ``multi_gait`` the task ``UnitreeGo2.gaits`` × APEX and motion imitation.
 
 Schedule: the default is our CPU budget, not the paper's 1 k iterations × 4096 worlds: 60 epochs ×
@@ -39,6 +41,8 @@ from mushroom_loco.registry import Registry  # noqa: E402
 EXPERIMENT_MODULE = "mushroom_loco.experiments.apex"
 GAITS = ("trot", "pace", "pronk", "canter")
 METHODS = ("apex", "motion_imitation", "single_critic")
+# the adversarial baselines (AMP in both forms, ADD) and the DeepMimic tracking baseline, beside APEX
+ADVERSARIAL_METHODS = ("apex", "amp", "amp_bce", "add", "deepmimic")
 PRIOR_KINDS = ("exponential", "cosine", "discrete")
 FULL = dict(
     n_epochs=60, n_iterations_per_epoch=25, n_envs=64, n_steps_per_env=64, n_eval_envs=16, n_eval_steps=500
@@ -53,6 +57,13 @@ GRIDS: Registry[list[dict]] = Registry("grid")
 GRIDS.register(
     "table2",
     [dict(gait__=g, method__=m, env_name=f"UnitreeGo2.{g}") for g, m in product(GAITS, METHODS)],
+)
+GRIDS.register(
+    "adversarial",
+    [
+        dict(gait__=g, method__=m, env_name=f"UnitreeGo2.{g}")
+        for g, m in product(("trot", "pace"), ADVERSARIAL_METHODS)
+    ],
 )
 GRIDS.register(
     "schedules",
