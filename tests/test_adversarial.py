@@ -201,7 +201,8 @@ def test_presets_are_value_sets_of_one_config():
         "bce", "clipped_log", 0.01, 1e-4, "both"
     )
     assert (add.normalizer, add.grad_penalty) == ("mean_abs", 2.0)
-    assert all(p.max_steps >= 1 for p in (amp, bce, add, preset("GAIL")))  # a strength cap in every preset
+    assert all(p.max_steps >= 1 for p in (amp, bce, add))  # capped steps per update
+    assert preset("GAIL").fit_every == 3 and preset("GAIL").max_steps == 0  # the thesis's update ratio
     assert preset("AMP", lr=1e-3).lr == 1e-3
     with pytest.raises(TypeError, match="unknown discriminator options"):
         preset("AMP", learning_rate=1e-3)
