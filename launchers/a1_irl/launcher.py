@@ -7,7 +7,9 @@
 
 Grids: ``control`` torque vs position (GAILfO, VAILfO; straight), ``state_only`` GAIL/VAIL vs
 GAILfO/VAILfO (torque; straight), ``tasks`` straight, 8 directions, 8 directions with random yaw
-(GAILfO, VAILfO; torque; I_c 1 for straight, 0.1 otherwise). ``--quick`` shrinks the schedule
+(GAILfO, VAILfO; torque; I_c 1 for straight, 0.1 otherwise), ``amp`` AMP in both forms (least
+squares; MimicKit's BCE) beside GAILfO and VAILfO (straight, torque; the same (s, s') features and
+demonstrations, each with its preset discriminator). ``--quick`` shrinks the schedule
 (5 epochs × 20 k steps) for a smoke run; the default is the thesis's 300 epochs × 100 k steps.
 """
 
@@ -59,6 +61,10 @@ GRIDS.register(
         )
         for t, a in product(("straight", "8dir", "8dir_any_yaw"), ("GAILfO", "VAILfO"))
     ],
+)
+GRIDS.register(
+    "amp",
+    [dict(algorithm__=a, env_name="UnitreeA1.straight.torque") for a in ("AMP", "AMP_BCE", "GAILfO", "VAILfO")],
 )
 
 
