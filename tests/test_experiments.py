@@ -157,7 +157,7 @@ def test_launcher_test_mode_builds_grid_and_slurm_scripts(tmp_path, capsys):
     assert "mushroom_loco/experiments/imitation.py" in text
     assert "--env_name UnitreeA1.8dir_any_yaw.torque" in text and "--disc_info_constraint 0.1" in text
     assert "--n_steps_per_epoch 100000" in text and "--seed 4" in text
-    assert "--algorithm AMP_BCE" in text and "grid___amp" in "\n".join(map(str, scripts))
+    assert "--algorithm AMP_BCE" in text and "grid___amp/algorithm___AMP" in text
     with pytest.raises(ValueError, match="unknown grid"):
         load_launcher().grid("everything")
 
