@@ -44,3 +44,11 @@ def test_train_throughput_benchmark_smoke():
     assert bench.rollout_rate(runner, 1) > 0
     rate, share = bench.training_rate(runner, 1)
     assert rate > 0 and 0 < share < 1
+
+
+def test_discriminator_fit_benchmark_smoke():
+    rows = load_benchmark("discriminator_fit").bench(repeats=1, n_samples=64, hidden=(8,), batch_size=32)
+    assert [r["preset"] for r in rows] == ["GAIL", "GAILfO", "VAIL", "VAILfO", "AMP", "AMP_BCE", "ADD"]
+    assert all(r["s_per_1000_samples"] > 0 and r["steps_per_update"] >= 1 for r in rows)
+    assert next(r for r in rows if r["preset"] == "GAIL")["ratio_to_GAIL"] == 1.0
+    assert next(r for r in rows if r["preset"] == "AMP")["inputs"] == 86
