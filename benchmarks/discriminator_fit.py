@@ -51,7 +51,9 @@ def positives_for(name: str, rng: np.random.Generator):
     return 2 * GO2_AMP, MotionLibrarySamples(library, StateFeatures(env.core, "disc"), n_frames=2)
 
 
-def bench(repeats: int = 3, n_samples: int = 4096, names: tuple[str, ...] | None = None, **overrides) -> list[dict]:
+def bench(
+    repeats: int = 3, n_samples: int = 4096, names: tuple[str, ...] | None = None, **overrides
+) -> list[dict]:
     torch.set_num_threads(1)
     torch.manual_seed(0)
     rng = np.random.default_rng(0)
@@ -59,7 +61,9 @@ def bench(repeats: int = 3, n_samples: int = 4096, names: tuple[str, ...] | None
     rows = []
     for name in names:
         size, positives = positives_for(name, rng)
-        component = AdversarialComponent(size, preset(name, **overrides), positives, variational=name.startswith("VAIL"))
+        component = AdversarialComponent(
+            size, preset(name, **overrides), positives, variational=name.startswith("VAIL")
+        )
         agent = rng.normal(size=(n_samples, size)).astype(np.float32)
         times, steps = [], 0
         for _ in range(repeats):
@@ -74,14 +78,18 @@ def bench(repeats: int = 3, n_samples: int = 4096, names: tuple[str, ...] | None
                 "s_per_1000_samples": float(np.median(times)) * 1000 / n_samples,
             }
         )
-    base = next((r["s_per_1000_samples"] for r in rows if r["preset"] == "GAIL"), rows[0]["s_per_1000_samples"])
+    base = next(
+        (r["s_per_1000_samples"] for r in rows if r["preset"] == "GAIL"), rows[0]["s_per_1000_samples"]
+    )
     for row in rows:
         row["ratio_to_GAIL"] = row["s_per_1000_samples"] / base
     return rows
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--samples", type=int, default=4096)
     parser.add_argument("--json", type=str, default=None)

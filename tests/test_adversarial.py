@@ -21,7 +21,7 @@ from mushroom_loco.algorithms.adversarial import (
     gradient_penalty,
     preset,
 )
-from mushroom_loco.algorithms.normalization import MeanAbsNormalizer, RunningStandardizer
+from mushroom_loco.algorithms.normalization import MeanAbsNormalizer
 
 LOGITS = torch.tensor([-3.0, -0.5, 0.0, 1.0, 4.0])
 
@@ -40,7 +40,9 @@ def test_bce_and_least_squares_losses_on_hand_set_outputs():
 def test_reward_forms_on_hand_set_logits():
     d = 1.0 / (1.0 + np.exp(-LOGITS.numpy().astype(float)))
     np.testing.assert_allclose(REWARDS.get("log_one_minus")(LOGITS), -np.log(1 - d + 1e-8), rtol=1e-5)
-    np.testing.assert_allclose(REWARDS.get("clipped_log")(LOGITS), -np.log(np.maximum(1 - d, 1e-4)), rtol=1e-5)
+    np.testing.assert_allclose(
+        REWARDS.get("clipped_log")(LOGITS), -np.log(np.maximum(1 - d, 1e-4)), rtol=1e-5
+    )
     # the clip binds: D → 1 gives −log(1e-4), not infinity
     assert REWARDS.get("clipped_log")(torch.tensor([30.0])).item() == pytest.approx(-np.log(1e-4), rel=1e-5)
     ls = REWARDS.get("least_squares")(LOGITS).numpy()
@@ -70,7 +72,8 @@ def test_gradient_penalty_matches_finite_differences_on_normalized_inputs():
     with torch.no_grad():
         for row in z.detach():
             grad = [
-                (net(row + h * e).item() - net(row - h * e).item()) / (2 * h) for e in torch.eye(3, dtype=torch.float64)
+                (net(row + h * e).item() - net(row - h * e).item()) / (2 * h)
+                for e in torch.eye(3, dtype=torch.float64)
             ]
             fd.append(np.sum(np.square(grad)))
     assert penalty == pytest.approx(np.mean(fd), rel=1e-6)
@@ -98,10 +101,16 @@ def test_logit_regularization_and_weight_decay_add_their_terms():
     rng = np.random.default_rng(0)
     batch = torch.randn(8, 3)
     plain = AdversarialComponent(3, DiscriminatorConfig(hidden=(8,), entropy_coef=0.0))
-    reg = AdversarialComponent(3, DiscriminatorConfig(hidden=(8,), entropy_coef=0.0, logit_reg=0.01, weight_decay=1e-4))
+    reg = AdversarialComponent(
+        3, DiscriminatorConfig(hidden=(8,), entropy_coef=0.0, logit_reg=0.01, weight_decay=1e-4)
+    )
     reg.discriminator.load_state_dict(plain.discriminator.state_dict())
     w_out = plain.discriminator.net[-1].weight
-    all_w = sum(float((m.weight.detach() ** 2).sum()) for m in plain.discriminator.net if isinstance(m, torch.nn.Linear))
+    all_w = sum(
+        float((m.weight.detach() ** 2).sum())
+        for m in plain.discriminator.net
+        if isinstance(m, torch.nn.Linear)
+    )
     diff = float(reg.loss(batch, 4, rng)[0]) - float(plain.loss(batch, 4, rng)[0])
     assert diff == pytest.approx(0.01 * float((w_out.detach() ** 2).sum()) + 1e-4 * all_w, rel=1e-4)
 
@@ -146,7 +155,9 @@ def test_max_steps_caps_the_discriminator_steps_per_update():
     rng = np.random.default_rng(0)
     expert = ExpertSamples(rng.normal(size=(500, 3)))
     capped = AdversarialComponent(3, DiscriminatorConfig(hidden=(4,), batch_size=64, max_steps=3), expert)
-    free = AdversarialComponent(3, DiscriminatorConfig(hidden=(4,), batch_size=64, max_steps=0, n_epochs=2), expert)
+    free = AdversarialComponent(
+        3, DiscriminatorConfig(hidden=(4,), batch_size=64, max_steps=0, n_epochs=2), expert
+    )
     assert capped.train(rng.normal(size=(1000, 3)), rng)["disc_steps"] == 3
     assert free.train(rng.normal(size=(1000, 3)), rng)["disc_steps"] == 2 * 32
 
@@ -161,7 +172,9 @@ def test_replay_buffer_keeps_the_newest_and_samples_uniformly():
     np.testing.assert_allclose(counts[3:] / 50_000, 0.2, atol=0.01)
     restored = ReplayBuffer(capacity=5, size=1)
     restored.load_state_dict(pickle.loads(pickle.dumps(buffer.state_dict())))
-    assert torch.equal(restored.sample(7, np.random.default_rng(1)), buffer.sample(7, np.random.default_rng(1)))
+    assert torch.equal(
+        restored.sample(7, np.random.default_rng(1)), buffer.sample(7, np.random.default_rng(1))
+    )
     with pytest.raises(ValueError, match="does not fit"):
         ReplayBuffer(capacity=2, size=1).load_state_dict(buffer.state_dict())
 
@@ -169,7 +182,9 @@ def test_replay_buffer_keeps_the_newest_and_samples_uniformly():
 def test_replay_feeds_the_discriminator_older_agent_samples():
     rng = np.random.default_rng(0)
     model = AdversarialComponent(
-        2, DiscriminatorConfig(hidden=(4,), batch_size=32, replay_size=1000, max_steps=2), ExpertSamples(np.ones((10, 2)))
+        2,
+        DiscriminatorConfig(hidden=(4,), batch_size=32, replay_size=1000, max_steps=2),
+        ExpertSamples(np.ones((10, 2))),
     )
     for k in range(3):
         model.train(np.full((100, 2), float(k)), rng)
@@ -194,11 +209,19 @@ def test_presets_are_value_sets_of_one_config():
     assert set(PRESETS.names()) >= {"GAIL", "GAILfO", "VAIL", "VAILfO", "AMP", "AMP_BCE", "ADD"}
     amp, bce, add = preset("AMP"), preset("AMP_BCE"), preset("ADD")
     assert (amp.loss, amp.grad_penalty, amp.grad_penalty_on, amp.reward, amp.reward_scale) == (
-        "least_squares", 10.0, "expert", "least_squares", 2.0
+        "least_squares",
+        10.0,
+        "expert",
+        "least_squares",
+        2.0,
     )
     assert amp.env_reward_fraction == pytest.approx(0.3)
     assert (bce.loss, bce.reward, bce.logit_reg, bce.weight_decay, bce.grad_penalty_on) == (
-        "bce", "clipped_log", 0.01, 1e-4, "both"
+        "bce",
+        "clipped_log",
+        0.01,
+        1e-4,
+        "both",
     )
     assert (add.normalizer, add.grad_penalty) == ("mean_abs", 2.0)
     assert all(p.max_steps >= 1 for p in (amp, bce, add))  # capped steps per update
@@ -211,8 +234,16 @@ def test_presets_are_value_sets_of_one_config():
 
 
 @pytest.mark.parametrize(
-    "bad", [dict(loss="hinge"), dict(reward="linear"), dict(normalizer="batch"), dict(grad_penalty_on="all"),
-            dict(grad_penalty=-1.0), dict(statistics="never"), dict(max_steps=-1)]
+    "bad",
+    [
+        dict(loss="hinge"),
+        dict(reward="linear"),
+        dict(normalizer="batch"),
+        dict(grad_penalty_on="all"),
+        dict(grad_penalty=-1.0),
+        dict(statistics="never"),
+        dict(max_steps=-1),
+    ],
 )
 def test_bad_options_are_refused_naming_the_expectation(bad):
     with pytest.raises(ValueError, match="expected"):

@@ -45,7 +45,9 @@ def test_amp_recovers_the_point_mass_expert_from_state_transitions():
     np.random.seed(0)
     env = PointMass(seed=0)
     rng = np.random.default_rng(0)
-    expert = ScriptedAgent(env.info, lambda s: np.clip(PointMass.expert_action(s) + 0.1 * rng.normal(size=2), -1, 1))
+    expert = ScriptedAgent(
+        env.info, lambda s: np.clip(PointMass.expert_action(s) + 0.1 * rng.normal(size=2), -1, 1)
+    )
     demo_data = Core(expert, env).evaluate(n_episodes=50, quiet=True)
     j_expert = float(np.mean(compute_J(demo_data, 1.0)))
     j_random = mean_return(ScriptedAgent(env.info, lambda s: rng.uniform(-1, 1, 2)), env, 50)
@@ -53,8 +55,15 @@ def test_amp_recovers_the_point_mass_expert_from_state_transitions():
         env.info,
         Demonstrations.from_mushroom_dataset(demo_data),
         PolicyOptimizerConfig(
-            kind="ppo", actor_hidden=(64, 64), critic_hidden=(64, 64), std_0=0.5, critic_lr=3e-4,
-            actor_lr=3e-4, ent_coeff=0.0, ppo_epochs=10, ppo_batch_size=64,
+            kind="ppo",
+            actor_hidden=(64, 64),
+            critic_hidden=(64, 64),
+            std_0=0.5,
+            critic_lr=3e-4,
+            actor_lr=3e-4,
+            ent_coeff=0.0,
+            ppo_epochs=10,
+            ppo_batch_size=64,
         ),
         # AMP's loss, penalty, reward and replay at the point mass's size; imitation only (no task reward)
         preset("AMP", hidden=(64, 64), lr=1e-3, batch_size=256, env_reward_fraction=0.0, replay_size=20_000),
@@ -112,7 +121,9 @@ def test_gail_defaults_do_not_collapse_over_three_times_the_point_mass_budget():
     np.random.seed(0)
     env = PointMass(seed=0)
     rng = np.random.default_rng(0)
-    expert = ScriptedAgent(env.info, lambda s: np.clip(PointMass.expert_action(s) + 0.1 * rng.normal(size=2), -1, 1))
+    expert = ScriptedAgent(
+        env.info, lambda s: np.clip(PointMass.expert_action(s) + 0.1 * rng.normal(size=2), -1, 1)
+    )
     demo_data = Core(expert, env).evaluate(n_episodes=50, quiet=True)
     j_expert = float(np.mean(compute_J(demo_data, 1.0)))
     j_random = mean_return(ScriptedAgent(env.info, lambda s: rng.uniform(-1, 1, 2)), env, 50)
@@ -120,8 +131,15 @@ def test_gail_defaults_do_not_collapse_over_three_times_the_point_mass_budget():
         env.info,
         Demonstrations.from_mushroom_dataset(demo_data),
         PolicyOptimizerConfig(
-            kind="ppo", actor_hidden=(64, 64), critic_hidden=(64, 64), std_0=0.5, critic_lr=3e-4,
-            actor_lr=3e-4, ent_coeff=0.0, ppo_epochs=10, ppo_batch_size=64,
+            kind="ppo",
+            actor_hidden=(64, 64),
+            critic_hidden=(64, 64),
+            std_0=0.5,
+            critic_lr=3e-4,
+            actor_lr=3e-4,
+            ent_coeff=0.0,
+            ppo_epochs=10,
+            ppo_batch_size=64,
         ),
         DiscriminatorConfig(hidden=(64, 64), lr=1e-3, batch_size=256, fit_every=1),
         seed=0,

@@ -166,7 +166,10 @@ def test_next_frames_are_the_clip_relative_to_the_robot_and_small_on_the_referen
 def test_deepmimic_terms_are_one_on_the_reference_and_hand_computed_off_it():
     batched = BatchedLocoEnv("UnitreeGo2.trot", 2, seed=8, reward_weights="deepmimic", **TRACKED)
     core = batched.core
-    assert core.reward.groups["imitation"] == DEEPMIMIC_REWARDS and set(core.reward.groups) == {"task", "imitation"}
+    assert core.reward.groups["imitation"] == DEEPMIMIC_REWARDS and set(core.reward.groups) == {
+        "task",
+        "imitation",
+    }
     assert sum(DEEPMIMIC_REWARDS.values()) == pytest.approx(1.0)
     batched.reset()
     _, reward, _, info = walk(batched, 6)

@@ -64,7 +64,10 @@ GRIDS.register(
 )
 GRIDS.register(
     "amp",
-    [dict(algorithm__=a, env_name="UnitreeA1.straight.torque") for a in ("AMP", "AMP_BCE", "GAILfO", "VAILfO")],
+    [
+        dict(algorithm__=a, env_name="UnitreeA1.straight.torque")
+        for a in ("AMP", "AMP_BCE", "GAILfO", "VAILfO")
+    ],
 )
 
 

@@ -63,9 +63,13 @@ METHODS.register("amp", Method(prior=False, multi_critic=True, adversarial="AMP"
 METHODS.register("amp_bce", Method(prior=False, multi_critic=True, adversarial="AMP_BCE"))
 METHODS.register(
     "add",
-    Method(prior=False, multi_critic=True, adversarial="ADD", features="disc_diff", n_frames=1, tracking=True),
+    Method(
+        prior=False, multi_critic=True, adversarial="ADD", features="disc_diff", n_frames=1, tracking=True
+    ),
 )
-METHODS.register("deepmimic", Method(prior=False, multi_critic=True, tracking=True, reward_weights="deepmimic"))
+METHODS.register(
+    "deepmimic", Method(prior=False, multi_critic=True, tracking=True, reward_weights="deepmimic")
+)
 REWARD_GROUPS = ("task", "imitation")
 STYLE_GROUPS = ("task", "style")  # the style reward in the imitation group's place
 BEST_METRICS = {"vel_rms": "min", "height_rms": "min", "episode_length": "max"}

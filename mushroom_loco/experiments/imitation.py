@@ -111,9 +111,9 @@ def experiment(
         options: the hyper-parameters ``policy_<field>`` of ``PolicyOptimizerConfig`` and
             ``disc_<field>`` of ``DiscriminatorConfig``, the thesis's values by default; a ``disc_``
             option left at its default takes the algorithm's preset value (the AMP pair's differ;
-            config.json records the effective ``discriminator``) (``HYPER_PARAMETERS``; layer sizes as comma-separated strings); any other keyword (e.g.
-            grid=..., task=... from a launcher's ``key__`` folders) is a label, only recorded in
-            config.json.
+            config.json records the effective ``discriminator``; ``HYPER_PARAMETERS``; layer sizes
+            as comma-separated strings); any other keyword (e.g. grid=..., task=... from a
+            launcher's ``key__`` folders) is a label, only recorded in config.json.
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
     hyper, labels = HYPER_PARAMETERS.split(options)

@@ -25,14 +25,18 @@ class StateFeatures:
 
     def __init__(self, core, group: str) -> None:
         if group not in core.observations:
-            raise ValueError(f"the env has no observation group {group!r}; it has {sorted(core.observations)}")
+            raise ValueError(
+                f"the env has no observation group {group!r}; it has {sorted(core.observations)}"
+            )
         self.core, self.group = core, group
 
     def __call__(self, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
         from mushroom_loco.environments.view import StateView
 
         core = self.core
-        view = StateView(core.layout, core.robot, core.model, np.asarray(qpos, float), np.asarray(qvel, float))
+        view = StateView(
+            core.layout, core.robot, core.model, np.asarray(qpos, float), np.asarray(qvel, float)
+        )
         return core.observations[self.group](view)
 
 

@@ -83,7 +83,9 @@ class AdversarialComponent:
         agent = rng.uniform(0.0, eps, n_agent) if eps else np.zeros(n_agent)
         return torch.as_tensor(np.concatenate([positive, agent]), dtype=torch.float32)
 
-    def loss(self, batch: torch.Tensor, n_positive: int, rng: np.random.Generator) -> tuple[torch.Tensor, dict]:
+    def loss(
+        self, batch: torch.Tensor, n_positive: int, rng: np.random.Generator
+    ) -> tuple[torch.Tensor, dict]:
         """The full loss of one minibatch (positives first) and its parts for the log."""
         c = self.config
         inputs = self.normalizer(batch)

@@ -69,7 +69,8 @@ class DiscriminatorConfig:
         default="expert", metadata={"help": "samples the gradient penalty is taken on: expert, agent or both"}
     )
     logit_reg: float = field(
-        default=0.0, metadata={"help": "weight of ‖W_out‖², the output layer's squared weights (MimicKit 0.01)"}
+        default=0.0,
+        metadata={"help": "weight of ‖W_out‖², the output layer's squared weights (MimicKit 0.01)"},
     )
     weight_decay: float = field(
         default=0.0, metadata={"help": "weight of Σ‖W‖² over all layers' weights (MimicKit 1e-4)"}
@@ -131,7 +132,8 @@ class DiscriminatorConfig:
             f"reward in {REWARDS.names()}": self.reward in REWARDS,
             f"normalizer in {tuple(NORMALIZERS)}": self.normalizer in NORMALIZERS,
             f"statistics in {STATISTICS}": self.statistics in STATISTICS,
-            f"grad_penalty_on in {GRADIENT_PENALTY_TARGETS}": self.grad_penalty_on in GRADIENT_PENALTY_TARGETS,
+            f"grad_penalty_on in {GRADIENT_PENALTY_TARGETS}": self.grad_penalty_on
+            in GRADIENT_PENALTY_TARGETS,
         }
         bad = [rule for rule, ok in checks.items() if not ok]
         if bad:

@@ -1,11 +1,11 @@
 """What the discriminator sees of the agent's experience (feature sources):
 
-  TransitionFeatures  (s[mask], a) or (s[mask], s'[mask]) of single transitions: the GAIL family
-                      on a mushroom-rl dataset, the mask picking observation parts
-  FrameWindow         the last K frames of an env observation group (e.g. ``"disc"``), per world,
-                      for batched rollouts: AMP's (s, s') is K = 2, MimicKit's history K = 10
-  a group as it is    ``info["obs_disc_diff"]``: ADD's reference − agent difference, computed by
-                      the env from time-aligned states (no class needed: the rows are the features)
+TransitionFeatures  (s[mask], a) or (s[mask], s'[mask]) of single transitions: the GAIL family
+                    on a mushroom-rl dataset, the mask picking observation parts
+FrameWindow         the last K frames of an env observation group (e.g. ``"disc"``), per world,
+                    for batched rollouts: AMP's (s, s') is K = 2, MimicKit's history K = 10
+a group as it is    ``info["obs_disc_diff"]``: ADD's reference − agent difference, computed by
+                    the env from time-aligned states (no class needed: the rows are the features)
 """
 
 from __future__ import annotations

@@ -81,7 +81,9 @@ class MotionLibrarySamples(PositiveSamples):
         n_frames: K of a K-frame window (2: (s, s')).
     """
 
-    def __init__(self, library, feature_fn: Callable[[np.ndarray, np.ndarray], np.ndarray], n_frames: int = 2):
+    def __init__(
+        self, library, feature_fn: Callable[[np.ndarray, np.ndarray], np.ndarray], n_frames: int = 2
+    ):
         self.library, self.feature_fn, self.n_frames = library, feature_fn, int(n_frames)
         probe = library.sample_features(feature_fn, 1, np.random.default_rng(0), n_frames=self.n_frames)
         self.size = probe.shape[1]

@@ -101,5 +101,9 @@ def preset_with_changes(name: str, config: DiscriminatorConfig) -> Discriminator
     defaults: how an experiment's ``disc_`` options apply (experiment_launcher passes every option,
     so an option left at its default means "the method's preset value")."""
     defaults = DiscriminatorConfig()
-    changed = {f.name: getattr(config, f.name) for f in fields(config) if getattr(config, f.name) != getattr(defaults, f.name)}
+    changed = {
+        f.name: getattr(config, f.name)
+        for f in fields(config)
+        if getattr(config, f.name) != getattr(defaults, f.name)
+    }
     return replace(PRESETS.get(name), **changed)
