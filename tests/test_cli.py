@@ -114,7 +114,8 @@ def test_train_help_lists_the_experiments_and_each_experiments_options(capsys):
     assert (
         "--policy_std_0 POLICY_STD_0 initial standard deviation of the Gaussian policy (default: 0.5)" in text
     )
-    assert "--algorithm ALGORITHM GAIL | GAILfO | VAIL | VAILfO (ALGORITHMS) (default: GAILfO)" in text
+    assert "--algorithm ALGORITHM GAIL | GAILfO | VAIL | VAILfO | AMP | AMP_BCE (ALGORITHMS;" in text
+    assert "presets, adversarial.presets) (default: GAILfO)" in text
     assert "--seed SEED seed of torch, numpy and the worlds' generators" in text
     assert "--n_steps_per_fit N_STEPS_PER_FIT steps per agent fit" in text
     with pytest.raises(SystemExit):
