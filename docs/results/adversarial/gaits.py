@@ -1,7 +1,7 @@
 """Foot-contact statistics of the adversarial runs' best agents (deterministic, no pushes, 500
 steps) beside their reference clip's: which feet move together, duty factors, touchdowns per second.
 
-    python docs/results/adversarial/gaits.py outputs/adv/pace_add/0 [...] > docs/results/adversarial/gaits.json
+    python docs/results/adversarial/gaits.py outputs/adv/pace_add/0 [...] > gaits.json
 """
 
 from __future__ import annotations
