@@ -111,7 +111,7 @@ def test_logit_regularization_and_weight_decay_add_their_terms():
         for m in plain.discriminator.net
         if isinstance(m, torch.nn.Linear)
     )
-    diff = float(reg.loss(batch, 4, rng)[0]) - float(plain.loss(batch, 4, rng)[0])
+    diff = float(reg.loss(batch, 4, rng)[0].detach()) - float(plain.loss(batch, 4, rng)[0].detach())
     assert diff == pytest.approx(0.01 * float((w_out.detach() ** 2).sum()) + 1e-4 * all_w, rel=1e-4)
 
 

@@ -24,7 +24,7 @@ GO2_COLUMNS = ("vel_rms", "height_rms", "episode_length", "fall_rate", "forward_
 A1_COLUMNS = (
     "R_stochastic",
     "R_deterministic",
-    "episode_length_stochastic",
+    "length_stochastic",
     "disc_acc_expert",
     "disc_acc_policy",
 )
@@ -97,19 +97,21 @@ def main() -> None:
     parser.add_argument("--a1", action="append", default=[], help="label=run folder (metrics.csv)")
     parser.add_argument("--budget", type=int, default=None, help="compare the Go2 runs at this many samples")
     parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument("--tag", default="", help="suffix of the Go2 file names, e.g. trot")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     if args.go2:
         go2 = parse_runs(args.go2)
-        print(write(table(go2, GO2_COLUMNS, args.budget), args.out, "go2_table"))
-        curves(go2, ("vel_rms", "height_rms", "episode_length"), args.out, "go2_curves")
+        tag = f"_{args.tag}" if args.tag else ""
+        print(write(table(go2, GO2_COLUMNS, args.budget), args.out, f"go2_table{tag}"))
+        curves(go2, ("vel_rms", "height_rms", "episode_length"), args.out, f"go2_curves{tag}")
         adversarial = {k: v for k, v in go2.items() if "disc_acc_expert" in v[0]}
         if adversarial:
             curves(
                 adversarial,
                 ("disc_acc_expert", "disc_acc_policy", "style_reward", "disc_loss"),
                 args.out,
-                "go2_discriminator",
+                f"go2_discriminator{tag}",
             )
     if args.a1:
         a1 = parse_runs(args.a1)
