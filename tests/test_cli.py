@@ -422,3 +422,15 @@ def test_help_times_are_printed_for_the_report():
         result = run_cli(*argv, env=dict(os.environ))
         print(f"{' '.join(argv):<16} {time.perf_counter() - start:5.2f} s")
         assert result.returncode == 0, result.stderr
+
+
+def test_play_builds_the_env_each_apex_method_trained_in():
+    from mushroom_loco.cli.play import env_options_of_run
+
+    base = {"pd_law": "python", "randomization": True, "eval_pushes": False}
+    assert env_options_of_run({**base, "method": "apex"}) == {"pd_law": "python", "pushes": False}
+    assert env_options_of_run({**base, "method": "add"})["tracking"] is True
+    assert env_options_of_run({**base, "method": "amp"})["discriminator_features"] is True
+    deepmimic = env_options_of_run({**base, "method": "deepmimic"})
+    assert deepmimic["tracking"] is True and deepmimic["reward_weights"] == "deepmimic"
+    assert env_options_of_run({"env_name": "UnitreeA1.straight.torque"}) == {}

@@ -105,6 +105,13 @@ def env_options_of_run(config: dict) -> dict:
         options["randomization"] = None
     if "eval_pushes" in config:
         options["pushes"] = bool(config["eval_pushes"])
+    if "method" in config:  # the tracking / discriminator-feature options of the method's env
+        from mushroom_loco.experiments.apex import METHODS, method_env_options
+
+        method = METHODS.get(config["method"])
+        options.update(method_env_options(method))
+        if method.reward_weights:
+            options["reward_weights"] = method.reward_weights
     return options
 
 

@@ -81,6 +81,17 @@ HYPER_PARAMETERS = HyperParameters(
 )
 
 
+def method_env_options(method: Method) -> dict:
+    """The Go2 options a method needs beyond the study's: reference tracking (ADD, DeepMimic) and
+    AMP's discriminator features (policies of these methods only run in such an env)."""
+    options = {}
+    if method.tracking:
+        options["tracking"] = True
+    if method.adversarial is not None and method.features == "disc":
+        options["discriminator_features"] = True
+    return options
+
+
 def discriminator_config(method: Method, hyper: dict) -> DiscriminatorConfig | None:
     """The method's preset with the ``disc_`` options that differ from their defaults applied."""
     if method.adversarial is None:
@@ -259,10 +270,7 @@ def experiment(
             randomization=APEX_RANDOMIZATION if randomization else None,
             pd_law=pd_law,
         )
-        if chosen.tracking:
-            env_kwargs["tracking"] = True
-        if chosen.adversarial is not None and chosen.features == "disc":
-            env_kwargs["discriminator_features"] = True
+        env_kwargs.update(method_env_options(chosen))
         env = BatchedLocoEnv(
             env_name, n_envs, seed=seed, n_threads=physics_threads, pushes=pushes, **env_kwargs
         )

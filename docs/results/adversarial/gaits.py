@@ -22,15 +22,9 @@ from report import gait_summary  # noqa: E402
 
 
 def env_options(config: dict) -> dict:
-    from mushroom_loco.experiments.apex import METHODS
+    from mushroom_loco.experiments.apex import METHODS, method_env_options
 
-    method = METHODS.get(config["method"])
-    options = {"pushes": False}
-    if method.tracking:
-        options["tracking"] = True
-    if method.adversarial is not None and method.features == "disc":
-        options["discriminator_features"] = True
-    return options
+    return {"pushes": False, **method_env_options(METHODS.get(config["method"]))}
 
 
 def contacts_of(run: Path, n_steps: int = 500) -> tuple[str, np.ndarray, float]:
