@@ -63,6 +63,7 @@ def test_adversarial_and_tracking_baselines_run_on_the_go2(method, tmp_path):
     assert 0 <= row["disc_acc_expert"] <= 1 and 0 <= row["disc_acc_policy"] <= 1
     assert row["style_reward"] >= 0 and "mean_reward_style" in row
     state = torch.load(run / "agent_best_discriminator.pt", weights_only=True)
+    assert "replay" not in state  # agent files stay small; resume.pkl keeps the replay
     hidden = state["discriminator"]["standardizer.mean_abs" if method == "add" else "standardizer.mean"]
     assert hidden.shape == ((49,) if method == "add" else (2 * 43,))  # disc_diff; two frames of disc
     import json

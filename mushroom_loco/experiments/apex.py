@@ -158,13 +158,14 @@ class OnPolicyTrainer:
 
     def save_agent(self, path: Path) -> None:
         """The policy (``BatchedPPO.load``), and beside it the discriminator of an adversarial
-        method (``<name>_discriminator.pt``, a state dict)."""
+        method (``<name>_discriminator.pt``, a state dict without the replay buffer, which only
+        ``resume.pkl`` keeps: AMP's 1 M samples would make every checkpoint ~350 MB)."""
         self.runner.agent.save(path)
         if self.runner.style is not None:
             from mushroom_loco.utils.files import atomic_path
 
             with atomic_path(path.with_name(f"{path.stem}_discriminator.pt")) as tmp:
-                torch.save(self.runner.style.component.state_dict(), tmp)
+                torch.save(self.runner.style.component.state_dict(with_replay=False), tmp)
 
 
 def _episode_reward_sums(core) -> dict[str, float]:

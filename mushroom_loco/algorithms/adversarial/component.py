@@ -200,9 +200,11 @@ class AdversarialComponent:
         return reward.numpy().astype(np.float64)
 
     # saving ----------------------------------------------------------------------------------
-    def state_dict(self) -> dict:
+    def state_dict(self, with_replay: bool = True) -> dict:
+        """Networks, optimizer, positives' counters and (unless ``with_replay=False``: an agent file
+        for scoring, not for exact resumption) the replay buffer, up to capacity × n_input floats."""
         state = {"discriminator": self.discriminator.state_dict(), "optimizer": self.optimizer.state_dict()}
-        if self.replay is not None:
+        if self.replay is not None and with_replay:
             state["replay"] = self.replay.state_dict()
         if hasattr(self.positives, "state_dict"):
             state["positives"] = self.positives.state_dict()
