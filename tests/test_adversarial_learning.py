@@ -11,71 +11,28 @@
 import numpy as np
 import pytest
 import torch
-from mushroom_rl.core import Agent, Core
-from mushroom_rl.utils.dataset import compute_J
+from point_mass_imitation import POLICY, point_mass_task
 
-from mushroom_loco.algorithms import AMP, Demonstrations, PolicyOptimizerConfig, preset
+from mushroom_loco.algorithms import AMP, GAIL, DiscriminatorConfig, preset
 from mushroom_loco.algorithms.adversarial import AdversarialComponent, ZeroSamples
 from mushroom_loco.algorithms.adversarial.batched import StyleReward
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
-from mushroom_loco.environments.point_mass import PointMass
 from mushroom_loco.environments.point_mass_tracking import PointMassTracking, tracking_error
-
-
-class ScriptedAgent(Agent):
-    def __init__(self, info, act):
-        super().__init__(info, None)
-        self._act = act
-
-    def draw_action(self, state):
-        return self._act(state)
-
-    def episode_start(self):
-        pass
-
-
-def mean_return(agent, env, n_episodes=20):
-    return float(np.mean(compute_J(Core(agent, env).evaluate(n_episodes=n_episodes, quiet=True), 1.0)))
 
 
 @pytest.mark.learning
 def test_amp_recovers_the_point_mass_expert_from_state_transitions():
-    torch.manual_seed(0)
-    np.random.seed(0)
-    env = PointMass(seed=0)
-    rng = np.random.default_rng(0)
-    expert = ScriptedAgent(
-        env.info, lambda s: np.clip(PointMass.expert_action(s) + 0.1 * rng.normal(size=2), -1, 1)
-    )
-    demo_data = Core(expert, env).evaluate(n_episodes=50, quiet=True)
-    j_expert = float(np.mean(compute_J(demo_data, 1.0)))
-    j_random = mean_return(ScriptedAgent(env.info, lambda s: rng.uniform(-1, 1, 2)), env, 50)
+    task = point_mass_task(0)
     agent = AMP(
-        env.info,
-        Demonstrations.from_mushroom_dataset(demo_data),
-        PolicyOptimizerConfig(
-            kind="ppo",
-            actor_hidden=(64, 64),
-            critic_hidden=(64, 64),
-            std_0=0.5,
-            critic_lr=3e-4,
-            actor_lr=3e-4,
-            ent_coeff=0.0,
-            ppo_epochs=10,
-            ppo_batch_size=64,
-        ),
+        task.env.info,
+        task.demonstrations,
+        POLICY,
         # AMP's loss, penalty, reward and replay at the point mass's size; imitation only (no task reward)
         preset("AMP", hidden=(64, 64), lr=1e-3, batch_size=256, env_reward_fraction=0.0, replay_size=20_000),
         seed=0,
     )
-    core = Core(agent, env)
-    scores = []
-    for _ in range(8):
-        core.learn(n_steps=4000, n_steps_per_fit=2000, quiet=True)
-        agent.deterministic = True
-        scores.append((mean_return(agent, env) - j_random) / (j_expert - j_random))
-        agent.deterministic = False
+    scores = task.learn_and_score(agent, 8)
     print(f"AMP point mass: scores {np.round(scores, 2).tolist()}")
     assert scores[-1] >= 0.8, scores
     assert agent.fit_log[-1]["disc_grad_penalty"] > 0  # the penalty is on
@@ -115,42 +72,15 @@ def test_gail_defaults_do_not_collapse_over_three_times_the_point_mass_budget():
     must not appear with the default discriminator (the thesis's, with the fixes) over 144 k steps,
     3× ``test_imitation_learning``'s budget, at that test's settings. Measured (seed 0): ≥ 0.95
     from 48 k steps on, last 1.03, accuracies 0.46 / 0.72 at the end."""
-    from mushroom_loco.algorithms import GAIL, DiscriminatorConfig
-
-    torch.manual_seed(0)
-    np.random.seed(0)
-    env = PointMass(seed=0)
-    rng = np.random.default_rng(0)
-    expert = ScriptedAgent(
-        env.info, lambda s: np.clip(PointMass.expert_action(s) + 0.1 * rng.normal(size=2), -1, 1)
-    )
-    demo_data = Core(expert, env).evaluate(n_episodes=50, quiet=True)
-    j_expert = float(np.mean(compute_J(demo_data, 1.0)))
-    j_random = mean_return(ScriptedAgent(env.info, lambda s: rng.uniform(-1, 1, 2)), env, 50)
+    task = point_mass_task(0)
     agent = GAIL(
-        env.info,
-        Demonstrations.from_mushroom_dataset(demo_data),
-        PolicyOptimizerConfig(
-            kind="ppo",
-            actor_hidden=(64, 64),
-            critic_hidden=(64, 64),
-            std_0=0.5,
-            critic_lr=3e-4,
-            actor_lr=3e-4,
-            ent_coeff=0.0,
-            ppo_epochs=10,
-            ppo_batch_size=64,
-        ),
+        task.env.info,
+        task.demonstrations,
+        POLICY,
         DiscriminatorConfig(hidden=(64, 64), lr=1e-3, batch_size=256, fit_every=1),
         seed=0,
     )
-    core = Core(agent, env)
-    scores = []
-    for _ in range(36):
-        core.learn(n_steps=4000, n_steps_per_fit=2000, quiet=True)
-        agent.deterministic = True
-        scores.append((mean_return(agent, env) - j_random) / (j_expert - j_random))
-        agent.deterministic = False
+    scores = task.learn_and_score(agent, 36)
     print(f"GAIL point mass, 144 k steps: scores {np.round(scores[::3], 2).tolist()}")
     assert min(scores[18:]) >= 0.8, scores
     last = agent.fit_log[-1]

@@ -22,9 +22,12 @@ from mushroom_loco.plotting.gait import gait_report
 from mushroom_loco.plotting.gait_pattern import contact_statistics, reference_contacts
 
 
-def deployment_contacts(agent: BatchedPPO, env_name: str, n_steps: int, seed: int) -> np.ndarray:
-    """(n, 4) foot contacts of one world, deterministic policy, prior off, no pushes."""
-    env = BatchedLocoEnv(env_name, 1, seed=seed, n_threads=1, pushes=False)
+def deployment_contacts(
+    agent: BatchedPPO, env_name: str, n_steps: int, seed: int, **env_options
+) -> np.ndarray:
+    """(n, 4) foot contacts of one world, deterministic policy, prior off, no pushes; ``env_options``
+    for the env a method needs (tracking, discriminator features)."""
+    env = BatchedLocoEnv(env_name, 1, seed=seed, n_threads=1, **{"pushes": False, **env_options})
     env.set_training_progress(action_prior_weight=0.0)
     agent.deterministic = True
     obs = env.reset()

@@ -57,34 +57,12 @@ PRESETS.register(
         env_reward_fraction=0.3,
     ),
 )
-PRESETS.register(
-    "AMP_BCE",
-    replace(
-        _THESIS,
-        **_STYLE,
-        loss="bce",
-        grad_penalty=5.0,
-        grad_penalty_on="both",
-        logit_reg=0.01,
-        weight_decay=1e-4,
-        reward="clipped_log",
-        replay_size=200_000,
-    ),
+# MimicKit's BCE discriminator, shared by its AMP and ADD
+_MIMICKIT = dict(
+    _STYLE, loss="bce", grad_penalty_on="both", logit_reg=0.01, weight_decay=1e-4, reward="clipped_log"
 )
-PRESETS.register(
-    "ADD",
-    replace(
-        _THESIS,
-        **_STYLE,
-        loss="bce",
-        grad_penalty=2.0,
-        grad_penalty_on="both",
-        logit_reg=0.01,
-        weight_decay=1e-4,
-        reward="clipped_log",
-        normalizer="mean_abs",
-    ),
-)
+PRESETS.register("AMP_BCE", replace(_THESIS, **_MIMICKIT, grad_penalty=5.0, replay_size=200_000))
+PRESETS.register("ADD", replace(_THESIS, **_MIMICKIT, grad_penalty=2.0, normalizer="mean_abs"))
 
 
 def preset(name: str, **overrides) -> DiscriminatorConfig:
