@@ -9,6 +9,7 @@ from mushroom_loco.environments.registry import ENVIRONMENTS, UnknownEnvironment
 from mushroom_loco.environments.rewards import Reward
 from mushroom_loco.environments.termination import FallCheck, FallLimits
 from mushroom_loco.environments.unitree_a1 import A1_TASKS, THESIS_FALL_LIMITS, UnitreeA1
+from mushroom_loco.environments.unitree_g1 import G1_TASKS, UnitreeG1
 from mushroom_loco.environments.unitree_go2 import GO2_TASKS, UnitreeGo2
 
 
@@ -34,6 +35,7 @@ def environment_names() -> list[str]:
 
 __all__ = [
     "A1_TASKS",
+    "G1_TASKS",
     "ActionError",
     "ControlMode",
     "DEFAULT_PARTS",
@@ -53,6 +55,7 @@ __all__ = [
     "THESIS_FALL_LIMITS",
     "TorqueControl",
     "UnitreeA1",
+    "UnitreeG1",
     "UnitreeGo2",
     "UnknownEnvironmentError",
     "ellipse_speed",

@@ -55,6 +55,7 @@ class ObsSizes:
     goal_dim: int
     n_actions: int
     reference_frames: int = 0  # future frames a tracking hook publishes (``ReferenceTracking``)
+    n_hands: int = 0  # the robot's hand bodies (humanoids' key bodies besides the feet)
 
 
 @dataclass(frozen=True)
@@ -251,4 +252,4 @@ class Observation:
 
 
 def observation_sizes(robot: RobotSpec, goal_dim: int) -> ObsSizes:
-    return ObsSizes(robot.n_joints, len(robot.feet), goal_dim, robot.n_joints)
+    return ObsSizes(robot.n_joints, len(robot.feet), goal_dim, robot.n_joints, n_hands=len(robot.hand_bodies))

@@ -11,6 +11,8 @@
   ADD                          MimicKit's ADD: the positive is the zero difference, a mean-|x|
                                normalizer (zero stays zero), BCE, gradient penalty 2 on both
                                sides, the same reward
+  MAP_AMP                      MAP's G1 AMP: AMP_BCE with the gradient penalty lowered to 0.5 (its
+                               "loss weight 2.0" has no counterpart under Adam's scale invariance)
 
 Weight decay is the older MimicKit form (a loss term on the weights; the newer one is SGD's
 weight_decay); step counts are capped (``max_steps``) rather than MimicKit's 2 epochs of
@@ -63,6 +65,8 @@ _MIMICKIT = dict(
 )
 PRESETS.register("AMP_BCE", replace(_THESIS, **_MIMICKIT, grad_penalty=5.0, replay_size=200_000))
 PRESETS.register("ADD", replace(_THESIS, **_MIMICKIT, grad_penalty=2.0, normalizer="mean_abs"))
+# MAP (seed 001, section 4) weakens MimicKit's AMP discriminator for the G1: gradient penalty 0.5
+PRESETS.register("MAP_AMP", replace(PRESETS.get("AMP_BCE"), grad_penalty=0.5))
 
 
 def preset(name: str, **overrides) -> DiscriminatorConfig:
