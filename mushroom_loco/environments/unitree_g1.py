@@ -21,6 +21,7 @@ holds the carrying posture.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, replace
 
 import mujoco
@@ -71,8 +72,6 @@ G1_DIFF_TERMS = REFERENCE_DIFF_TERMS + ("reference_diff_hands",)
 STEERING_DIFF_TERMS = tuple(
     "reference_diff_rotation_heading" if t == "reference_diff_rotation" else t for t in G1_DIFF_TERMS
 )
-# MimicKit's steering weights (r_task = 0.5 r_vel + 0.5 r_face) and MAP's total r = r_task + w·r_style
-STEERING_REWARDS = {"steering_velocity": 0.5, "steering_facing": 0.5}
 
 
 @dataclass(frozen=True)
@@ -123,11 +122,15 @@ def fall_bodies(robot: RobotSpec) -> tuple[str, ...]:
 
 
 def load_clip(clip):
-    """A clip by name from robots/g1/reference, or a ``TrajectoryDataset`` as it is."""
-    if isinstance(clip, str):
-        from mushroom_loco.robots.g1.reference import reference_clip  # loads datasets: import late
+    """A clip by name from robots/g1/reference, a path to a dataset ``.npz``, or a ``TrajectoryDataset``."""
+    if isinstance(clip, str | os.PathLike):
+        if str(clip).endswith(".npz"):
+            from mushroom_loco.datasets import load_dataset  # loads datasets: import late
 
-        return reference_clip(clip)
+            return load_dataset(clip, robot=get_robot("g1"))
+        from mushroom_loco.robots.g1.reference import reference_clip
+
+        return reference_clip(str(clip))
     return clip
 
 
@@ -138,7 +141,8 @@ class UnitreeG1(LocoEnv):
     Args:
         task (str, "walk"): one of ``G1_TASKS``;
         clip (str | TrajectoryDataset, None): the reference instead of the task's (a clip name of
-            ``robots.g1.reference`` or a G1 dataset; resampled to 30 Hz if it is not);
+            ``robots.g1.reference``, a dataset ``.npz`` path or a G1 dataset; resampled to 30 Hz if
+            it is not);
         reference_state_init (bool, True): start at a random frame of the clip, in its state;
         forces (str | WristForces | None, None): wrist forces: a name of ``wrist_forces.CONFIGURATIONS``
             ("down30", "down100", "multi", "none") or a ``WristForces`` of your own;
@@ -189,11 +193,12 @@ class UnitreeG1(LocoEnv):
         policy = POLICY_TERMS
         reward = None
         if g1_task.steering:
-            from mushroom_loco.environments.steering import SteeringCommand
+            # MimicKit's steering weights: r_task = 0.7 r_vel + 0.3 r_face (MAP gives none)
+            from mushroom_loco.environments.steering import MIMICKIT_WEIGHTS, SteeringCommand
 
             hooks.append(SteeringCommand(**(steering or {})))
             policy = policy + ("goal",)
-            reward = Reward(groups={"task": dict(STEERING_REWARDS)})
+            reward = Reward(groups={"task": dict(MIMICKIT_WEIGHTS)})
             goal = DirectionSpeedGoal(max_speed=2.0)
         else:
             goal = VelocityCommand()

@@ -95,6 +95,7 @@ def evaluate_conditions(
 def experiment(
     env_name: str = "UnitreeG1.walk",
     method: str = "add",
+    clip: str = "",
     forces: str = "none",
     force_mode: str = "constant",
     force_start: int = 3000,
@@ -119,6 +120,8 @@ def experiment(
     Args:
         env_name: UnitreeG1.walk | walk_swing | steering;
         method: amp | add (``METHODS``);
+        clip: the reference instead of the task's: a clip name of ``robots.g1.reference`` or a G1
+            dataset ``.npz`` (e.g. an imported LAFAN1 walk); "" keeps the task's;
         forces: none | down30 | down100 | multi (``wrist_forces.CONFIGURATIONS``: 30 N down, 100 N
             down, [10, 10, 30] N) in training;
         force_mode: constant (per episode, MAP section 4) | random (eq. 4-5);
@@ -155,7 +158,7 @@ def experiment(
     )
     steering = env_name.endswith(".steering")
     config = HYPER_PARAMETERS.config("ppo_", hyper)
-    if steering and "ppo_reward_group_weights" not in options:
+    if steering and config.reward_group_weights == MAP_PPO.reward_group_weights:  # left at its default
         config = replace(config, reward_group_weights=(1.0, float(style_weight)))
     disc_config = discriminator_config(chosen, hyper)
     run_dir = Path(results_dir) / str(seed)
@@ -169,6 +172,8 @@ def experiment(
         RESUMABLE_KEYS,
     )
     env_kwargs = env_options(chosen, env_name, forces, force_mode, (force_start, force_ramp))
+    if clip:
+        env_kwargs["clip"] = clip
     if runner_files.done:
         return runner_files.finished()
     trainer = runner_files.begin(seed, torch_threads)
