@@ -16,6 +16,8 @@ import json
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+
 from mushroom_loco.algorithms.adversarial import DiscriminatorConfig
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
@@ -56,6 +58,18 @@ TEST_FORCES = {
     "push15_15_40": ("constant", (15.0, 15.0, -40.0)),
     "random20": ("random", (20.0, 20.0, 20.0)),
 }
+
+
+class MapTrainer(OnPolicyTrainer):
+    """``OnPolicyTrainer`` whose rows also record the wrist-force scale the curriculum has reached."""
+
+    def train_epoch(self) -> dict:
+        row = super().train_epoch()
+        forces = getattr(self.runner.env.env, "wrist_forces", None)
+        if forces is not None:
+            scale = np.abs(forces.current_scale(self.runner.env.core)).max(axis=0)
+            row.update({f"force_scale_{axis}": float(v) for axis, v in zip("xyz", scale)})
+        return row
 
 
 def env_options(method: Method, env_name: str, forces: str, force_mode: str, curriculum) -> dict:
@@ -188,7 +202,7 @@ def experiment(
         style.reward_weight = 1.0  # per control step: MAP's rewards are not per second
         groups = ("task", "style") if steering else ("style",)
         runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=groups, style=style)
-        trainer = OnPolicyTrainer(runner, MapEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
+        trainer = MapTrainer(runner, MapEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
     result = runner_files.run(trainer, log=_log)
     _test_forces(run_dir, env_name, env_kwargs, n_eval_envs, n_eval_steps, seed, physics_threads)
     return result
