@@ -427,7 +427,7 @@ def test_locomujoco_wrong_rate_robot_or_file(tmp_path):
 
 
 def test_registry_lists_and_runs_every_importer(tmp_path):
-    assert IMPORTERS.names() == ("amp_for_hardware", "apex", "locomujoco")
+    assert IMPORTERS.names() == ("amp_for_hardware", "apex", "lafan1", "locomujoco")
     for name in IMPORTERS:
         importer = IMPORTERS.get(name)
         assert importer.name == name and importer.description and "\n" not in importer.description
@@ -439,7 +439,7 @@ def test_registry_lists_and_runs_every_importer(tmp_path):
         validate(ds, robot=robot, frequency=50.0)
     go2 = IMPORTERS.get("apex")(APEX_TROT, frequency=25.0)
     validate(go2, robot=get_robot("go2"), frequency=25.0)
-    with pytest.raises(UnknownNameError, match="expected one of: amp_for_hardware, apex, locomujoco"):
+    with pytest.raises(UnknownNameError, match="expected one of: amp_for_hardware, apex, lafan1, locomujoco"):
         IMPORTERS.get("bvh")
     with pytest.raises(TypeError, match="'locomujoco' takes the options .*frequency.*; got fps"):
         IMPORTERS.get("locomujoco")(LOCOMUJOCO_A1, fps=50)

@@ -19,6 +19,7 @@ from typing import Any
 from mushroom_loco.datasets.format import TrajectoryDataset
 from mushroom_loco.datasets.importers.amp_for_hardware import load_amp_motion, resolve_robot
 from mushroom_loco.datasets.importers.apex import load_apex_csv
+from mushroom_loco.datasets.importers.lafan1 import load_lafan1_csv
 from mushroom_loco.datasets.importers.locomujoco import load_locomujoco_npz
 from mushroom_loco.datasets.resampling import resample
 from mushroom_loco.datasets.validation import validate
@@ -84,8 +85,16 @@ for _importer in (
     Importer(
         "locomujoco",
         load_locomujoco_npz,
-        "LocoMuJoCo v0.4 A1 trajectories (robfiras/loco-mujoco, MIT): NPZ of q_/dq_ arrays at 500 Hz",
+        "LocoMuJoCo v0.4 A1 and early-G1 trajectories (robfiras/loco-mujoco, MIT): NPZ of q_/dq_ arrays "
+        "at 500 Hz; robot=a1 or g1",
         (".npz",),
+    ),
+    # No suffix: .csv stays APEX's for --format auto; LAFAN1 files need --format lafan1.
+    Importer(
+        "lafan1",
+        load_lafan1_csv,
+        "Unitree LAFAN1 retargeted G1 29-DoF motions: headerless CSV of 36 columns at 30 FPS "
+        "(data CC BY-NC-ND 4.0, bring your own; a .csv: pass --format lafan1)",
     ),
 ):
     IMPORTERS.register(_importer.name, _importer)
