@@ -98,6 +98,8 @@ def main(argv: list[str], prog: str) -> int:
 def env_options_of_run(config: dict) -> dict:
     """The env options of an APEX run's evaluation env (see ``experiments.apex``): the same PD law
     and domain randomization as in training, pushes only if it evaluated with them. Other runs: none."""
+    if str(config.get("env_name", "")).startswith("UnitreeG1"):
+        return _map_env_options(config)
     options = {}
     if "pd_law" in config:
         options["pd_law"] = config["pd_law"]
@@ -112,6 +114,19 @@ def env_options_of_run(config: dict) -> dict:
         options.update(method_env_options(method))
         if method.reward_weights:
             options["reward_weights"] = method.reward_weights
+    return options
+
+
+def _map_env_options(config: dict) -> dict:
+    """A MAP-study run's env (``experiments.map_g1``): its method's tracking, its reference clip, and
+    its training wrist forces at full strength (the curriculum's end: what the policy was trained for)."""
+    from mushroom_loco.experiments.map_g1 import METHODS, env_options
+
+    method = METHODS.get(config.get("method", "add"))
+    forces = config.get("forces", "none")
+    options = env_options(method, config["env_name"], forces, config.get("force_mode", "constant"), None)
+    if config.get("clip"):
+        options["clip"] = config["clip"]
     return options
 
 
