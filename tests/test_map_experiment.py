@@ -1,0 +1,150 @@
+"""The MAP study's experiment and launcher: AMP, ADD and steering runs end to end with a force
+curriculum read from the training progress (and recorded per epoch), the test-force evaluation of a
+finished run, a run killed mid-epoch that resumes to the same metrics (the curriculum included), the
+launcher's grids, and options refused before anything runs."""
+
+import csv
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from g1_clips import gliding_clip
+from killing import kill_after_checkpoint
+
+from mushroom_loco.datasets import save_dataset
+from mushroom_loco.environments.wrist_forces import ForceCurriculum
+from mushroom_loco.experiments.map_g1 import TEST_FORCES, experiment
+from mushroom_loco.experiments.runner import read_metrics
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = dict(
+    n_epochs=2,
+    n_iterations_per_epoch=2,
+    n_envs=4,
+    n_steps_per_env=16,
+    n_eval_envs=2,
+    n_eval_steps=20,
+    ppo_actor_hidden="32,32",
+    ppo_critic_hidden="32,32",
+    disc_hidden="32,32",
+)
+TIMING_COLUMNS = {"wall_time", "collect_time", "learn_time", "train_steps_per_s"}
+
+
+@pytest.fixture(scope="module")
+def clip_path(tmp_path_factory):
+    path = tmp_path_factory.mktemp("clip") / "glide.npz"
+    save_dataset(gliding_clip(), path)
+    return str(path)
+
+
+def test_add_under_a_force_curriculum_records_the_ramp_and_tests_forces(tmp_path, clip_path):
+    result = experiment(
+        method="add",
+        clip=clip_path,
+        forces="multi",
+        force_mode="random",
+        force_start=1,
+        force_ramp=4,
+        results_dir=str(tmp_path),
+        **TINY,
+    )
+    rows = read_metrics(tmp_path / "0")
+    assert len(rows) == 2 and result["episode_length"] <= 20 / 30 + 1e-9
+    # the scale during each epoch's last iteration (progress.iteration = iteration - 1)
+    curriculum = ForceCurriculum(1, 4)
+    for row in rows:
+        expected = curriculum.scale(row["iteration"] - 1, (10.0, 10.0, -30.0))
+        assert row["force_scale_z"] == pytest.approx(abs(expected[2]))
+        assert row["force_scale_x"] == pytest.approx(abs(expected[0]))
+    assert rows[0]["force_scale_z"] < rows[1]["force_scale_z"] <= 30.0
+    for column in ("body_pos_error", "pose_error", "root_vel_error", "end_effector_error", "style_reward"):
+        assert all(row[column] == row[column] for row in rows)  # finite, not NaN
+    tests = json.loads((tmp_path / "0" / "test_forces.json").read_text())
+    assert set(tests) == set(TEST_FORCES)
+    for metrics in tests.values():
+        assert 0.0 < metrics["episode_length"] <= 20 / 30 + 1e-9 and metrics["body_pos_error"] >= 0.0
+
+
+@pytest.mark.parametrize("env_name, method", [("UnitreeG1.walk", "amp"), ("UnitreeG1.steering", "add")])
+def test_amp_and_steering_runs(tmp_path, clip_path, env_name, method):
+    experiment(env_name=env_name, method=method, clip=clip_path, results_dir=str(tmp_path), **TINY)
+    rows = read_metrics(tmp_path / "0")
+    assert len(rows) == 2 and "disc_loss" in rows[0]
+    if env_name.endswith("steering"):
+        assert "mean_reward_task" in rows[0] and 0.0 <= rows[0]["velocity_error"]
+        assert 0.0 < rows[0]["mean_reward_task"] <= 1.0  # 0.7 r_vel + 0.3 r_face per step
+
+
+def test_bad_options_are_refused_before_anything_runs(tmp_path, clip_path):
+    with pytest.raises(ValueError, match="MAP method"):
+        experiment(method="gail", clip=clip_path, results_dir=str(tmp_path), **TINY)
+    with pytest.raises(ValueError, match="wrist forces"):
+        experiment(forces="sideways", clip=clip_path, results_dir=str(tmp_path / "b"), **TINY)
+    with pytest.raises(ValueError, match="best_metric"):
+        experiment(best_metric="reward", clip=clip_path, results_dir=str(tmp_path / "c"), **TINY)
+
+
+def _args(results_dir, clip):
+    run = {**TINY, "n_epochs": 4, "n_iterations_per_epoch": 3, "checkpoint_every": 1}
+    run.update(clip=clip, forces="multi", force_start=2, force_ramp=6)
+    return [sys.executable, "-m", "mushroom_loco.experiments.map_g1", "--results_dir", str(results_dir)] + [
+        f"--{key}={value}" for key, value in run.items()
+    ]
+
+
+def _cells(run_dir):
+    with (run_dir / "metrics.csv").open() as f:
+        return [{k: v for k, v in row.items() if k not in TIMING_COLUMNS} for row in csv.DictReader(f)]
+
+
+@pytest.mark.learning
+def test_run_killed_mid_epoch_resumes_to_the_same_metrics(tmp_path, clip_path):
+    env = dict(os.environ, MUJOCO_GL="egl")
+    whole = subprocess.run(_args(tmp_path / "whole", clip_path), capture_output=True, text=True, env=env)
+    assert whole.returncode == 0, whole.stdout + whole.stderr
+    state = tmp_path / "killed" / "0" / "state.json"
+    killed_at = kill_after_checkpoint(
+        _args(tmp_path / "killed", clip_path), state, epoch=1, env=env, delay=0.3
+    )
+    assert 1 <= killed_at < 4
+    resumed = subprocess.run(_args(tmp_path / "killed", clip_path), capture_output=True, text=True, env=env)
+    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    assert "resuming" in resumed.stdout
+    expected, got = _cells(tmp_path / "whole" / "0"), _cells(tmp_path / "killed" / "0")
+    assert len(got) == 4 and got == expected
+    assert float(got[-1]["force_scale_z"]) > float(got[0]["force_scale_z"])  # the ramp went on
+
+
+def load_launcher():
+    path = ROOT / "launchers" / "map_g1" / "launcher.py"
+    spec = importlib.util.spec_from_file_location("map_g1_launcher", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize(
+    "grid, n_configs, expected",
+    [
+        ("forces", 6, ["method___amp/forces___down100", "--forces multi", "--force_start 150"]),
+        ("baseline", 2, ["method___add/forces___none", "--env_name UnitreeG1.walk"]),
+        ("steering", 1, ["--env_name UnitreeG1.steering", "--method add"]),
+        ("all", 9, ["grid___forces/", "grid___baseline/", "grid___steering/"]),
+    ],
+)
+def test_launcher_writes_a_slurm_script_per_run_and_seed(tmp_path, capsys, grid, n_configs, expected):
+    launcher = load_launcher().build_launcher(grid, quick=False, base_dir=str(tmp_path), use_timestamp=False)
+    launcher.run(local=False, test=True)
+    printed = capsys.readouterr().out
+    scripts = sorted((tmp_path / f"map_g1_{grid}" / "slurm_files").glob("slurm_*.sh"))
+    assert len(scripts) == n_configs * 5 and printed.count("sbatch ") == n_configs * 5
+    text = "\n".join(script.read_text() for script in scripts)
+    assert "mushroom_loco/experiments/map_g1.py" in text
+    assert "--n_epochs 40 --n_iterations_per_epoch 25 --n_envs 64 --n_steps_per_env 32" in text
+    for fragment in expected:
+        assert fragment in text
