@@ -5,9 +5,10 @@ initialization from a walking clip; wrist forces with a curriculum (wrist_forces
 task (steering.py).
 
 Tasks (``G1_TASKS``, ``LocoEnv.make("UnitreeG1.walk")``):
-  walk        our generated straight walk in the box-carrying pose (robots/g1/reference), AMP/ADD's
-              reference; no task reward (the style reward is the whole reward, as MAP's section 5.1)
-  walk_swing  the same walk with counter-swinging arms
+  walk        our generated straight 0.5 m/s walk in the box-carrying pose (robots/g1/reference,
+              ``walk_0.5``), AMP/ADD's reference; no task reward (the style reward is the whole
+              reward, as MAP's section 5.1)
+  walk_swing  the same walk with counter-swinging arms (``walk_0.5_swing_arms``)
   steering    MAP's section 3.4: target direction and speed that change within an episode,
               r_task = w_tar·r_vel + w_face·r_face; the swinging-arm walk is the style reference
 
@@ -81,9 +82,9 @@ class G1Task:
 
 
 G1_TASKS: Registry[G1Task] = Registry("UnitreeG1 task", error=UnknownEnvironmentError)
-G1_TASKS.register("walk", G1Task("walk_box"))
-G1_TASKS.register("walk_swing", G1Task("walk_swing"))
-G1_TASKS.register("steering", G1Task("walk_swing", steering=True))
+G1_TASKS.register("walk", G1Task("walk_0.5"))
+G1_TASKS.register("walk_swing", G1Task("walk_0.5_swing_arms"))
+G1_TASKS.register("steering", G1Task("walk_0.5_swing_arms", steering=True))
 
 
 def robot_for_clip(clip) -> RobotSpec:
