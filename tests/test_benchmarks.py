@@ -52,3 +52,8 @@ def test_discriminator_fit_benchmark_smoke():
     assert all(r["s_per_1000_samples"] > 0 and r["steps_per_update"] >= 1 for r in rows)
     assert next(r for r in rows if r["preset"] == "GAIL")["ratio_to_GAIL"] == 1.0
     assert next(r for r in rows if r["preset"] == "AMP")["inputs"] == 86
+
+
+def test_biped_generator_benchmark_smoke():
+    row = load_benchmark("biped_generator").bench("walk_0.5", repeats=1, n_steps=4)
+    assert row["rows"] == int(round(row["motion_s"] * 30)) + 1 and row["s_per_motion_s"] > 0
