@@ -36,14 +36,18 @@ CURVES = (
     ("train_episode_length", "training episode length (steps)"),
     ("style_reward", "discriminator reward"),
     ("disc_loss", "discriminator loss"),
+    ("force_scale_z", "curriculum: wrist force |z| (N)"),
 )
 
 
-def load(root: Path) -> dict[str, dict[int, dict]]:
-    """{config: {seed: {"rows": metrics rows, "test": test_forces.json or None}}}."""
+def load(root: Path, partial: bool = False) -> dict[str, dict[int, dict]]:
+    """{config: {seed: {"rows": metrics rows, "test": test_forces.json or None}}} of the finished runs
+    (``done``), or of every run with rows when ``partial``."""
     runs: dict[str, dict[int, dict]] = {}
     for metrics in sorted(root.glob("*/*/metrics.csv")):
         seed_dir = metrics.parent
+        if not partial and not (seed_dir / "done").exists():
+            continue
         rows = read_metrics(seed_dir)
         if not rows:
             continue
@@ -137,9 +141,10 @@ def main() -> None:
     )
     parser.add_argument("root", type=Path, help="folder of <method>_<forces>/<seed>/ runs")
     parser.add_argument("--out", type=Path, default=Path("docs/results/map_g1"))
+    parser.add_argument("--partial", action="store_true", help="include runs that are not done yet")
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
-    runs = load(args.root)
+    runs = load(args.root, args.partial)
     print("## Table 1 (last epoch, evaluated without forces)\n")
     print(write(table1(runs), args.out, "table1"))
     for metric in ("episode_length", "body_pos_error"):
