@@ -92,6 +92,28 @@ def test_table(runs: dict, metric: str) -> list[dict]:
     return out
 
 
+class ZeroAction:
+    """A policy that holds the PD centre (the clip's mean pose): what the metrics read without learning."""
+
+    deterministic = True
+
+    def draw_action(self, obs):
+        return np.zeros((len(obs), 29))
+
+
+def zero_action_row(n_envs: int = 16, n_steps: int = 300, seed: int = 200_000) -> dict:
+    """MAP metrics of ``ZeroAction`` on UnitreeG1.walk without forces (RSI as in training)."""
+    from mushroom_loco.environments.vector import BatchedLocoEnv
+    from mushroom_loco.evaluation.map_metrics import MapEvaluator
+
+    env = BatchedLocoEnv("UnitreeG1.walk", n_envs, seed=seed, n_threads=1)
+    metrics = MapEvaluator(env, n_steps)(ZeroAction())
+    env.close()
+    row = {"config": "zero action (no learning)", "seeds": 1, "env_steps": 0}
+    row.update({c: f"{metrics[c]:.3f}" for c in TABLE_COLUMNS})
+    return row
+
+
 def write(rows: list[dict], out: Path, name: str) -> str:
     if not rows:
         return "(no finished runs)"
@@ -146,7 +168,7 @@ def main() -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     runs = load(args.root, args.partial)
     print("## Table 1 (last epoch, evaluated without forces)\n")
-    print(write(table1(runs), args.out, "table1"))
+    print(write(table1(runs) + [zero_action_row()], args.out, "table1"))
     for metric in ("episode_length", "body_pos_error"):
         print(f"\n## {metric} under test forces (best agent)\n")
         print(write(test_table(runs, metric), args.out, f"test_forces_{metric}"))
