@@ -1,6 +1,7 @@
 """Kinematic replay of a shipped G1 reference clip to an MP4 (what AMP and ADD imitate), e.g.
 
-    MUJOCO_GL=egl python docs/results/map_g1/render_reference.py walk_0.5 docs/results/map_g1/reference_walk_0.5.mp4
+    MUJOCO_GL=egl python docs/results/map_g1/render_reference.py walk_0.5 \\
+        docs/results/map_g1/reference_walk_0.5.mp4
 """
 
 from __future__ import annotations
