@@ -124,7 +124,7 @@ def _map_env_options(config: dict) -> dict:
 
     method = METHODS.get(config.get("method", "add"))
     forces = config.get("forces", "none")
-    options = env_options(method, config["env_name"], forces, config.get("force_mode", "constant"), None)
+    options = env_options(method, forces, config.get("force_mode", "constant"), None)
     if config.get("clip"):
         options["clip"] = config["clip"]
     return options

@@ -72,7 +72,7 @@ class MapTrainer(OnPolicyTrainer):
         return row
 
 
-def env_options(method: Method, env_name: str, forces: str, force_mode: str, curriculum) -> dict:
+def env_options(method: Method, forces: str, force_mode: str, curriculum) -> dict:
     """What a method's G1 env needs: ADD's tracking, and the training wrist forces."""
     options = {"tracking": True} if method.tracking else {}
     if forces != "none":
@@ -80,7 +80,7 @@ def env_options(method: Method, env_name: str, forces: str, force_mode: str, cur
     return options
 
 
-def test_force_hook(condition):
+def force_hook_of(condition):
     """The wrist-force hook of a test condition (None: no force); full force from the start."""
     if condition is None:
         return None
@@ -97,7 +97,7 @@ def evaluate_conditions(
     results = {}
     for name, condition in TEST_FORCES.items():
         kwargs = {k: v for k, v in env_kwargs.items() if not k.startswith("force")}
-        hook = test_force_hook(condition)
+        hook = force_hook_of(condition)
         if hook is not None:
             kwargs["forces"] = hook
         env = BatchedLocoEnv(env_name, n_envs, seed=seed, n_threads=physics_threads, **kwargs)
@@ -185,7 +185,7 @@ def experiment(
         BEST_METRICS[best_metric],
         RESUMABLE_KEYS,
     )
-    env_kwargs = env_options(chosen, env_name, forces, force_mode, (force_start, force_ramp))
+    env_kwargs = env_options(chosen, forces, force_mode, (force_start, force_ramp))
     if clip:
         env_kwargs["clip"] = clip
     if runner_files.done:
