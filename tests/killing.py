@@ -1,5 +1,7 @@
-"""Kill a training run mid-epoch, as a crash would: wait for a checkpoint, go on a little, SIGKILL."""
+"""Kill a training run mid-epoch, as a crash would: wait for a checkpoint, go on a little, SIGKILL; and
+compare the metrics of the killed-and-resumed run with an uninterrupted one."""
 
+import csv
 import json
 import signal
 import subprocess
@@ -18,3 +20,13 @@ def kill_after_checkpoint(args: list[str], state: Path, epoch: int, env: dict, d
     process.send_signal(signal.SIGKILL)
     process.wait()
     return json.loads(state.read_text())["epoch"]
+
+
+# columns that measure time, not learning
+TIMING_COLUMNS = {"wall_time", "collect_time", "learn_time", "train_steps_per_s"}
+
+
+def metric_cells(run_dir: Path) -> list[dict]:
+    """metrics.csv rows of a run as strings, without the timing columns (equal for equal learning)."""
+    with (run_dir / "metrics.csv").open() as f:
+        return [{k: v for k, v in row.items() if k not in TIMING_COLUMNS} for row in csv.DictReader(f)]

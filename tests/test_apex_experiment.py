@@ -1,14 +1,13 @@
 """The APEX study's experiment: methods as options of one agent, evaluation with the prior off,
 checked options, and a run killed mid-epoch that resumes to the same metrics cell for cell."""
 
-import csv
 import os
 import subprocess
 import sys
 
 import numpy as np
 import pytest
-from killing import kill_after_checkpoint
+from killing import kill_after_checkpoint, metric_cells
 
 from mushroom_loco.algorithms.ppo import BatchedPPO
 from mushroom_loco.environments.vector import BatchedLocoEnv
@@ -26,8 +25,6 @@ TINY = dict(
     ppo_actor_hidden="32,32",
     ppo_critic_hidden="32,32",
 )
-# columns that measure time, not learning
-TIMING_COLUMNS = {"wall_time", "collect_time", "learn_time", "train_steps_per_s"}
 
 
 def test_methods_differ_only_in_prior_and_critics(tmp_path):
@@ -104,11 +101,6 @@ def _args(results_dir):
     ]
 
 
-def _cells(run_dir):
-    with (run_dir / "metrics.csv").open() as f:
-        return [{k: v for k, v in row.items() if k not in TIMING_COLUMNS} for row in csv.DictReader(f)]
-
-
 @pytest.mark.learning
 def test_run_killed_mid_epoch_resumes_to_the_same_metrics(tmp_path):
     env = dict(os.environ, MUJOCO_GL="egl")
@@ -120,5 +112,5 @@ def test_run_killed_mid_epoch_resumes_to_the_same_metrics(tmp_path):
     resumed = subprocess.run(_args(tmp_path / "killed"), capture_output=True, text=True, env=env, timeout=300)
     assert resumed.returncode == 0, resumed.stdout + resumed.stderr
     assert "resuming" in resumed.stdout
-    expected, got = _cells(tmp_path / "whole" / "0"), _cells(tmp_path / "killed" / "0")
+    expected, got = metric_cells(tmp_path / "whole" / "0"), metric_cells(tmp_path / "killed" / "0")
     assert len(got) == 4 and got == expected

@@ -3,7 +3,6 @@ curriculum read from the training progress (and recorded per epoch), the test-fo
 finished run, a run killed mid-epoch that resumes to the same metrics (the curriculum included), the
 launcher's grids, and options refused before anything runs."""
 
-import csv
 import importlib.util
 import json
 import os
@@ -13,7 +12,7 @@ from pathlib import Path
 
 import pytest
 from g1_clips import gliding_clip
-from killing import kill_after_checkpoint
+from killing import kill_after_checkpoint, metric_cells
 
 from mushroom_loco.datasets import save_dataset
 from mushroom_loco.environments.wrist_forces import ForceCurriculum
@@ -32,7 +31,6 @@ TINY = dict(
     ppo_critic_hidden="32,32",
     disc_hidden="32,32",
 )
-TIMING_COLUMNS = {"wall_time", "collect_time", "learn_time", "train_steps_per_s"}
 
 
 @pytest.fixture(scope="module")
@@ -97,11 +95,6 @@ def _args(results_dir, clip):
     ]
 
 
-def _cells(run_dir):
-    with (run_dir / "metrics.csv").open() as f:
-        return [{k: v for k, v in row.items() if k not in TIMING_COLUMNS} for row in csv.DictReader(f)]
-
-
 @pytest.mark.learning
 def test_run_killed_mid_epoch_resumes_to_the_same_metrics(tmp_path, clip_path):
     env = dict(os.environ, MUJOCO_GL="egl")
@@ -115,7 +108,7 @@ def test_run_killed_mid_epoch_resumes_to_the_same_metrics(tmp_path, clip_path):
     resumed = subprocess.run(_args(tmp_path / "killed", clip_path), capture_output=True, text=True, env=env)
     assert resumed.returncode == 0, resumed.stdout + resumed.stderr
     assert "resuming" in resumed.stdout
-    expected, got = _cells(tmp_path / "whole" / "0"), _cells(tmp_path / "killed" / "0")
+    expected, got = metric_cells(tmp_path / "whole" / "0"), metric_cells(tmp_path / "killed" / "0")
     assert len(got) == 4 and got == expected
     assert float(got[-1]["force_scale_z"]) > float(got[0]["force_scale_z"])  # the ramp went on
 

@@ -53,32 +53,26 @@ def key_bodies_heading(view: StateView) -> np.ndarray:
     return view.to_heading(points - view.qpos[:, view.idx.base_pos][:, None, :]).reshape(view.n, -1)
 
 
-def _reference_hands(tracking, view: StateView) -> np.ndarray:
-    """(L, n_hands, 3) the clip's hands relative to its root in its heading frame, computed once."""
-    cached = getattr(tracking, "_hands_heading", None)
+def _per_clip_frame(tracking, view: StateView, name: str, term) -> np.ndarray:
+    """``term`` of every frame of the tracked clip (a view of its rows), computed once and kept on
+    the tracking hook under ``name``."""
+    cached = getattr(tracking, name, None)
     if cached is None:
         clip = tracking.reference.clip
-        clip_view = StateView(view.layout, view.robot, view.model, clip.qpos, clip.qvel)
-        cached = hands_heading(clip_view)
-        tracking._hands_heading = cached
+        cached = term(StateView(view.layout, view.robot, view.model, clip.qpos, clip.qvel))
+        setattr(tracking, name, cached)
     return cached
 
 
 @observation_term("reference_diff_hands", lambda s: 3 * s.n_hands)
 def reference_diff_hands(view: StateView) -> np.ndarray:
     tracking = view.published(TRACKING_STATE)
-    frame = tracking.reference.frame
-    return (_reference_hands(tracking, view)[frame] - hands_heading(view)).reshape(view.n, -1)
+    reference = _per_clip_frame(tracking, view, "_hands_heading", hands_heading)[tracking.reference.frame]
+    return (reference - hands_heading(view)).reshape(view.n, -1)
 
 
 @observation_term("reference_diff_rotation_heading", lambda s: 6)
 def reference_diff_rotation_heading(view: StateView) -> np.ndarray:
     tracking = view.published(TRACKING_STATE)
-    frame = tracking.reference.frame
-    cached = getattr(tracking, "_rotation_heading", None)
-    if cached is None:
-        clip = tracking.reference.clip
-        clip_view = StateView(view.layout, view.robot, view.model, clip.qpos, clip.qvel)
-        cached = six_d(_relative_heading(clip_view))
-        tracking._rotation_heading = cached
-    return cached[frame] - six_d(_relative_heading(view))
+    reference = _per_clip_frame(tracking, view, "_rotation_heading", root_rotation_heading_6d)
+    return reference[tracking.reference.frame] - root_rotation_heading_6d(view)

@@ -30,6 +30,7 @@ import numpy as np
 from mushroom_loco.environments.hooks import Hook
 from mushroom_loco.environments.rewards import REWARD_TERMS, RewardContext, RewardTerm
 from mushroom_loco.environments.view import StateView
+from mushroom_loco.rotations import quat_to_rpy
 
 if TYPE_CHECKING:
     from mushroom_loco.environments.core import LocoWorlds
@@ -49,12 +50,6 @@ def _pair(value: Range, option: str) -> tuple[float, float]:
             f"SteeringCommand {option} must be a finite (low, high) with low <= high, got {value}"
         )
     return pair
-
-
-def _yaw(quats: np.ndarray) -> np.ndarray:
-    """Heading angle of (…, 4) wxyz quaternions: the angle of the body x axis in the xy plane."""
-    w, x, y, z = quats[..., 0], quats[..., 1], quats[..., 2], quats[..., 3]
-    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 class SteeringCommand(Hook):
@@ -132,7 +127,7 @@ class SteeringCommand(Hook):
             rng = worlds.rngs[i]
             theta = rng.uniform(*self.direction_range)
             if self.relative_to == "heading":
-                theta += float(_yaw(worlds.qpos[i, self._quat]))
+                theta += float(quat_to_rpy(worlds.qpos[i, self._quat])[2])
             speed = rng.uniform(*self.speed_range)
             self.next_change[i] = now[k] + rng.uniform(*self.change_interval)
             goals[k] = (np.cos(theta), np.sin(theta), speed)
