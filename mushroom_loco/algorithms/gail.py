@@ -42,6 +42,7 @@ from mushroom_loco.algorithms.policy_optimizers import (
     mean_action,
     policy_optimizer_state,
     sample_gaussian_policy,
+    update_standardizer,
 )
 from mushroom_loco.registry import Registry
 
@@ -103,16 +104,21 @@ class AdversarialImitation(Agent):
     def _check_demonstrations(self, demos: Demonstrations | None, obs_dim: int) -> np.ndarray | None:
         if demos is None:
             return None
-        if demos.states.shape[1] != obs_dim:
+        masked = int(self.features.mask.sum())
+        if demos.states.shape[1] not in (obs_dim, masked):
             raise DemonstrationError(
                 f"demonstration states have {demos.states.shape[1]} features, "
-                f"the environment observes {obs_dim}"
+                f"the environment observes {obs_dim} (the discriminator's mask keeps {masked})"
             )
         if not self.state_only and demos.actions is None:
             raise DemonstrationError(
                 f"{type(self).__name__} imitates states and actions; "
                 "the demonstrations carry no actions (use the fO variant)"
             )
+        if demos.states.shape[1] == masked != obs_dim:  # rows of the masked parts only (e.g. 37-D
+            # thesis states beside a 49-D policy observation): already the discriminator's state part
+            full = TransitionFeatures(masked, self.features.act_dim, self.state_only)
+            return full(demos.states, demos.actions, demos.next_states)
         return self.features(demos.states, demos.actions, demos.next_states)
 
     # mushroom-rl interface -------------------------------------------------------------------
@@ -132,6 +138,7 @@ class AdversarialImitation(Agent):
             raise DemonstrationError("this agent has no demonstrations; pass them to load() to keep training")
         states, actions, env_rewards, next_states, _, _ = parse_dataset(dataset)
         inputs = self.features(states, self.applied(actions), next_states)
+        update_standardizer(self.optimizer, states)  # a no-op unless policy_optimizer.standardize
         log: dict = {"fit": self.n_fits}
         if self.n_fits % self.discriminator_config.fit_every == 0:
             log.update(self.reward_model.train(inputs, self._rng))

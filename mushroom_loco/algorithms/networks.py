@@ -26,7 +26,9 @@ def mlp(n_input: int, n_output: int, hidden: tuple[int, ...], activation: str = 
 class MLPNetwork(nn.Module):
     """``network(input_shape, output_shape, hidden=..., activation=...)`` for mushroom-rl regressors.
 
-    The output layer starts small so a Gaussian policy's initial mean is near zero.
+    The output layer starts small so a Gaussian policy's initial mean is near zero. A
+    ``standardizer`` module (e.g. one ``RunningStandardizer`` shared by a policy and its critic, as
+    the thesis's code does) is applied to the inputs first; its statistics are updated by its owner.
     """
 
     def __init__(
@@ -36,12 +38,17 @@ class MLPNetwork(nn.Module):
         hidden: tuple[int, ...] = (512, 256),
         activation: str = "tanh",
         output_gain: float = 0.01,
+        standardizer: nn.Module | None = None,
         **kwargs,
     ) -> None:
         super().__init__()
+        self.standardizer = standardizer
         self.net = mlp(input_shape[-1], output_shape[0], tuple(hidden), activation)
         nn.init.orthogonal_(self.net[-1].weight, gain=output_gain)
         nn.init.zeros_(self.net[-1].bias)
 
     def forward(self, state: torch.Tensor, *args, **kwargs) -> torch.Tensor:
-        return self.net(state.float())
+        state = state.float()
+        if self.standardizer is not None:
+            state = self.standardizer(state)
+        return self.net(state)

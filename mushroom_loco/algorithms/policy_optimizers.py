@@ -20,7 +20,10 @@ from mushroom_rl.core import Agent, MDPInfo
 from mushroom_rl.policy import GaussianTorchPolicy
 
 from mushroom_loco.algorithms.networks import MLPNetwork
+from mushroom_loco.algorithms.normalization import RunningStandardizer
 from mushroom_loco.registry import Registry
+
+THESIS_STD_FLOOR = 0.1  # imitation_lib's Standardizer: std = sqrt(max(var, 1e-2))
 
 # kind -> builder(mdp_info, policy, critic_params, critic_fit_params, config)
 POLICY_OPTIMIZERS: Registry[Callable[..., Agent]] = Registry("policy optimizer")
@@ -71,6 +74,13 @@ class PolicyOptimizerConfig:
     )
     ppo_batch_size: int = field(default=64, metadata={"help": "PPO: minibatch size of the policy update"})
     eps_ppo: float = field(default=0.2, metadata={"help": "PPO: clip ε of the probability ratio"})
+    standardize: bool = field(
+        default=False,
+        metadata={
+            "help": "one running standardizer shared by policy and critic inputs, updated on each fit's "
+            "states (the thesis's code; std floored at 0.1, no clipping)"
+        },
+    )
 
     def __post_init__(self) -> None:
         POLICY_OPTIMIZERS.get(self.kind)  # an unknown kind fails here, listing the valid ones
@@ -85,6 +95,9 @@ def build_policy_optimizer(mdp_info: MDPInfo, config: PolicyOptimizerConfig) -> 
     """A fresh mushroom-rl TRPO or PPO agent with MLP actor and critic."""
     obs_shape = mdp_info.observation_space.shape
     act_shape = mdp_info.action_space.shape
+    shared = {}
+    if config.standardize:  # the same module object in both networks: one set of statistics
+        shared["standardizer"] = RunningStandardizer(obs_shape[0], eps=THESIS_STD_FLOOR**2, clip=float("inf"))
     policy = GaussianTorchPolicy(
         MLPNetwork,
         obs_shape,
@@ -92,6 +105,7 @@ def build_policy_optimizer(mdp_info: MDPInfo, config: PolicyOptimizerConfig) -> 
         std_0=config.std_0,
         hidden=config.actor_hidden,
         activation=config.activation,
+        **shared,
     )
     critic_params = dict(
         network=MLPNetwork,
@@ -100,6 +114,7 @@ def build_policy_optimizer(mdp_info: MDPInfo, config: PolicyOptimizerConfig) -> 
         hidden=config.critic_hidden,
         activation=config.activation,
         output_gain=1.0,
+        **shared,
         loss=F.mse_loss,
         batch_size=config.critic_batch_size,
         optimizer={"class": torch.optim.Adam, "params": {"lr": config.critic_lr}},
@@ -152,6 +167,18 @@ def _ppo(
 
 POLICY_OPTIMIZERS.register("trpo", _trpo)
 POLICY_OPTIMIZERS.register("ppo", _ppo)
+
+
+def shared_standardizer(agent: Agent) -> RunningStandardizer | None:
+    """The standardizer policy and critic share (``PolicyOptimizerConfig.standardize``), or None."""
+    return agent.policy._mu.model.network.standardizer
+
+
+def update_standardizer(agent: Agent, states: np.ndarray) -> None:
+    """Add a fit's states to the shared standardizer's statistics (nothing without one)."""
+    standardizer = shared_standardizer(agent)
+    if standardizer is not None:
+        standardizer.update(torch.as_tensor(np.asarray(states)))
 
 
 def policy_optimizer_state(agent: Agent) -> dict:

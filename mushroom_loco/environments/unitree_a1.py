@@ -12,8 +12,10 @@ from dataclasses import dataclass
 
 from mushroom_loco.environments.base import LocoEnv
 from mushroom_loco.environments.control import CONTROL_MODES, make_control
+from mushroom_loco.environments.foot_forces import ContactForceWindow
 from mushroom_loco.environments.goals import EIGHT_DIRECTIONS, DirectionSpeedGoal
 from mushroom_loco.environments.initial_state import DatasetStates, DefaultPose
+from mushroom_loco.environments.observation import DEFAULT_PARTS
 from mushroom_loco.environments.registry import UnknownEnvironmentError, register_environment
 from mushroom_loco.environments.rewards import Reward
 from mushroom_loco.environments.termination import FallLimits
@@ -52,6 +54,9 @@ class UnitreeA1(LocoEnv):
         init_fraction (float, 0.45): fraction of each trajectory start states are drawn from;
         reward (dict, None): weights of environment reward terms (none by default);
         fall_limits (FallLimits, THESIS_FALL_LIMITS): when an episode ends in a fall;
+        foot_forces (bool, False): append the thesis code's 12 foot-force features to the policy
+            observation (49-D; ``foot_forces.ContactForceWindow``); the 37-D thesis observation stays
+            available as the group "disc" (what its discriminator and dataset rows see);
         **kwargs: passed to ``LocoEnv`` (horizon, gamma, seed, n_substeps, timestep, contact_model
             ("fast" or "thesis": the thesis model's elliptic cone, impratio 100, Euler, soft feet), ...).
     """
@@ -64,6 +69,7 @@ class UnitreeA1(LocoEnv):
         init_fraction: float = 0.45,
         reward: dict[str, float] | None = None,
         fall_limits: FallLimits = THESIS_FALL_LIMITS,
+        foot_forces: bool = False,
         **kwargs,
     ) -> None:
         robot = get_robot("a1")
@@ -80,6 +86,12 @@ class UnitreeA1(LocoEnv):
         else:
             initial_state = DefaultPose(robot.default_qpos, robot.nv, random_yaw=walk.random_yaw)
         self.task = task
+        if foot_forces:
+            if "observation_parts" in kwargs:
+                raise ValueError("pass either foot_forces=True or observation_parts, not both")
+            kwargs["observation_parts"] = DEFAULT_PARTS + ("foot_forces_window",)
+            kwargs["observation_groups"] = {"disc": DEFAULT_PARTS, **(kwargs.get("observation_groups") or {})}
+            kwargs["hooks"] = (*kwargs.get("hooks", ()), ContactForceWindow())
         super().__init__(
             robot=robot,
             control=make_control(control, robot),

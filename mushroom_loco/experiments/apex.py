@@ -140,9 +140,11 @@ class OnPolicyTrainer:
         logs = self.runner.learn(self.n_iterations)
         elapsed = time.perf_counter() - start
         n_samples = self.n_iterations * self.runner.n_steps * self.runner.n_envs
-        keys = [k for k in logs[0] if k not in ("iteration", "global_step", "n_episodes", "steps_per_s")]
+        skip = ("iteration", "global_step", "n_episodes", "steps_per_s")
+        keys = [k for k in dict.fromkeys(k for log in logs for k in log) if k not in skip]
         row = {"env_steps": n_samples, "iteration": logs[-1]["iteration"]}
-        row.update({key: float(np.mean([log[key] for log in logs])) for key in keys})
+        # a discriminator trained every k-th iteration logs its keys only then
+        row.update({key: float(np.mean([log[key] for log in logs if key in log])) for key in keys})
         row["action_prior_weight"] = logs[-1]["action_prior_weight"]
         n_episodes = sum(log["n_episodes"] for log in logs)
         row["train_episode_length"] = n_samples / max(n_episodes, 1)  # mean length of the episodes that ended

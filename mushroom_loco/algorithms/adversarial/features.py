@@ -24,7 +24,7 @@ class TransitionFeatures:
                 f"got shape {mask.shape}"
             )
         self.mask = mask
-        self.state_only = state_only
+        self.state_only, self.act_dim = state_only, int(act_dim)
         n_obs = int(mask.sum())
         self.size = 2 * n_obs if state_only else n_obs + act_dim
 

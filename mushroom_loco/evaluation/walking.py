@@ -1,0 +1,117 @@
+"""Does it walk? The thesis's R (seed 002, eq. 5.1) beside what R cannot see.
+
+R = Σ_t exp(−‖v* − v_t‖²) over at most 1000 steps; a robot that stays put on the straight task
+still scores 1000·exp(−0.51²) ≈ 771, so R is reported with the forward speed along the goal
+direction, the touchdown frequency per foot (rising edges of the foot contacts per second; the
+MPC expert trots at ≈ 2.2) and the trunk height. ``WalkingEvaluator`` runs the deterministic
+policy on its own batched env; a world counts until its first fall (then its R stops growing).
+``gait_statistics`` gives the same numbers for a dataset's contacts, so policy and expert are
+measured alike.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mushroom_loco.environments.vector import BatchedLocoEnv
+
+
+def touchdowns_per_second(contacts: np.ndarray, dt: float) -> np.ndarray:
+    """(n_feet,) rising edges of (T, n_feet) contact flags per second of the window."""
+    contacts = np.asarray(contacts, dtype=bool)
+    if contacts.ndim != 2 or len(contacts) < 2:
+        raise ValueError(f"expected (T >= 2, n_feet) contact flags, got shape {contacts.shape}")
+    rises = np.sum(contacts[1:] & ~contacts[:-1], axis=0)
+    return rises / (len(contacts) * dt)
+
+
+def gait_statistics(dataset) -> dict[str, object]:
+    """Touchdown frequency per foot (mean over trajectories) and duty factor of a dataset."""
+    if dataset.contacts is None:
+        raise ValueError("the dataset stores no foot contacts")
+    rates, duty = [], []
+    for part in dataset.trajectory_slices():
+        contacts = dataset.contacts[part]
+        rates.append(touchdowns_per_second(contacts, dataset.dt))
+        duty.append(np.mean(contacts, axis=0))
+    return {
+        "touchdowns_per_s": np.mean(rates, axis=0).round(3).tolist(),
+        "duty_factor": np.mean(duty, axis=0).round(3).tolist(),
+    }
+
+
+class WalkingEvaluator:
+    """R, episode length, forward speed, touchdowns per foot and trunk height of a policy.
+
+    Args:
+        env (BatchedLocoEnv): the evaluation worlds (their generators advance with every call, so
+            a seeded run evaluates identically when repeated or resumed);
+        n_steps (int, 1000): steps per evaluation (the thesis's horizon);
+        record_world (int, None): keep world ``record_world``'s foot heights and contacts of the
+            last call in ``self.recording`` (for plots).
+    """
+
+    def __init__(self, env: BatchedLocoEnv, n_steps: int = 1000, record_world: int | None = None) -> None:
+        if n_steps < 2:
+            raise ValueError(f"WalkingEvaluator needs n_steps >= 2, got {n_steps}")
+        self.env, self.n_steps, self.record_world = env, int(n_steps), record_world
+        core = env.core
+        self._lin_vel, self._z = core._idx.lin_vel, core._z
+        self.recording: dict[str, np.ndarray] = {}
+
+    def __call__(self, agent) -> dict[str, float]:
+        """Metrics of ``agent`` (its ``draw_action`` on (N, obs) batches, made deterministic here)."""
+        env, core = self.env, self.env.core
+        was_deterministic = agent.deterministic
+        agent.deterministic = True
+        obs = env.reset()
+        n = env.n_envs
+        alive = np.ones(n, dtype=bool)
+        length = np.zeros(n, dtype=int)
+        r_sum, speed_sum, height_sum = np.zeros(n), np.zeros(n), np.zeros(n)
+        contacts = np.zeros((self.n_steps + 1, n, len(core.robot.feet)), dtype=bool)
+        contacts[0] = core.view().foot_contacts
+        feet_z = []
+        for t in range(self.n_steps):
+            actions = np.asarray(agent.draw_action(obs)).reshape(n, -1)
+            obs, _, absorbing, info = env.step(actions, mask=alive)
+            view = core.view()
+            direction = core.target_velocity / np.maximum(
+                np.linalg.norm(core.target_velocity, axis=1, keepdims=True), 1e-9
+            )
+            velocity = core.qvel[:, self._lin_vel][:, :2]
+            r_sum += np.where(alive, info["tracking_reward"], 0.0)
+            speed_sum += np.where(alive, np.sum(velocity * direction, axis=1), 0.0)
+            height_sum += np.where(alive, core.qpos[:, self._z], 0.0)
+            contacts[t + 1] = view.foot_contacts & alive[:, None]
+            if self.record_world is not None:
+                feet_z.append(view.site_positions(core.robot.feet)[self.record_world, :, 2].copy())
+            length += alive
+            alive &= ~(absorbing | info["timeout"])
+            if not alive.any():
+                break
+        agent.deterministic = was_deterministic
+        steps = np.maximum(length, 1)
+        rates = np.stack(
+            [touchdowns_per_second(contacts[: length[i] + 1, i], core.dt) for i in range(n) if length[i] >= 1]
+        )
+        if self.record_world is not None:
+            w = self.record_world
+            self.recording = {
+                "feet_z": np.asarray(feet_z)[: length[w]],
+                "contacts": contacts[1 : length[w] + 1, w],
+                "dt": np.asarray(core.dt),
+            }
+        metrics = {
+            "R": float(r_sum.mean()),
+            "R_min": float(r_sum.min()),
+            "episode_length": float(length.mean()),
+            "fall_rate": float(np.mean(length < self.n_steps)),
+            "forward_speed": float(np.mean(speed_sum / steps)),
+            "base_height": float(np.mean(height_sum / steps)),
+            "touchdowns_per_s": float(rates.mean()),
+        }
+        metrics.update(
+            {f"touchdowns_per_s_{foot.split('_')[0]}": float(r) for foot, r in zip(core.robot.feet, rates.mean(0))}
+        )
+        return metrics

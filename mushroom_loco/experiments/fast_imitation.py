@@ -1,0 +1,198 @@
+"""The GAIL family from observation on many worlds: our fast configuration of the thesis study
+(seed 002) — ``BatchedPPO`` on N batched A1 worlds with the adversarial component as its only
+reward, instead of TRPO on one world.
+
+    python -m mushroom_loco.experiments.fast_imitation --env_name UnitreeA1.straight.torque --seed 0
+
+The discriminator sees K = 2 frames (s, s') of the env's observation group ``disc`` (the policy's
+terms by default); its positives are the same pairs of the demonstrations, by the env's own terms.
+Every epoch trains ``n_iterations_per_epoch`` PPO iterations of ``n_envs`` × ``n_steps_per_env``
+samples, then ``WalkingEvaluator`` runs the deterministic policy for the thesis's 1000 steps from
+dataset starts: R, episode length, forward speed, touchdowns per foot, trunk height. Files as
+every ``ExperimentRunner`` run (``agent_*.pt`` load with ``BatchedPPO.load``, weights_only).
+"""
+
+from pathlib import Path
+
+import numpy as np
+
+from mushroom_loco.algorithms.adversarial import AdversarialComponent, DiscriminatorConfig, ExpertSamples
+from mushroom_loco.algorithms.adversarial import preset_with_changes
+from mushroom_loco.algorithms.adversarial.batched import StyleReward
+from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
+from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
+from mushroom_loco.environments.observation import DEFAULT_PARTS
+from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.evaluation.walking import WalkingEvaluator, gait_statistics
+from mushroom_loco.experiments.apex import OnPolicyTrainer
+from mushroom_loco.experiments.imitation import demonstrations_for
+from mushroom_loco.experiments.options import HyperParameters
+from mushroom_loco.experiments.runner import ExperimentRunner, check_counts, write_json
+
+# the state-only members of the GAIL family and AMP: their presets (adversarial.PRESETS)
+ALGORITHMS = {"GAILfO": False, "VAILfO": True, "AMP": False, "AMP_BCE": False}  # name -> variational
+BEST_METRICS = {"R": "max", "episode_length": "max"}
+RESUMABLE_KEYS = ("n_epochs", "checkpoint_every", "torch_threads", "results_dir", "physics_threads")
+
+# Our fast defaults (docs/results/time_to_walk has the one-change-at-a-time table behind them).
+HYPER_PARAMETERS = HyperParameters(
+    {
+        "ppo_": PPOConfig(
+            lr=3e-4,
+            schedule="fixed",
+            entropy_coef=0.0,
+            n_epochs=5,
+            n_minibatches=4,
+            actor_hidden=(512, 256),
+            critic_hidden=(512, 256),
+            init_std=0.5,
+        ),
+        "disc_": DiscriminatorConfig(),
+    }
+)
+
+
+def experiment(
+    env_name: str = "UnitreeA1.straight.torque",
+    algorithm: str = "GAILfO",
+    dataset_path: str = "",
+    expert_backend: str = "mujoco",
+    expert_samples: int = 10_000,
+    expert_noise_seeds: int = 3,
+    disc_parts: str = "",
+    style_scale: float = 1.0,
+    n_epochs: int = 20,
+    n_iterations_per_epoch: int = 10,
+    n_envs: int = 64,
+    n_steps_per_env: int = 32,
+    n_eval_envs: int = 8,
+    n_eval_steps: int = 1000,
+    physics_threads: int = 1,
+    checkpoint_every: int = 1,
+    best_metric: str = "R",
+    torch_threads: int = 1,
+    seed: int = 0,
+    results_dir: str = "./logs",
+    **options,
+) -> dict:
+    """One run; returns the last epoch's metrics. Already ``done`` runs return at once.
+
+    Args:
+        env_name: a registered A1 env, e.g. UnitreeA1.straight.torque or UnitreeA1.8dir.torque;
+        algorithm: GAILfO | VAILfO | AMP | AMP_BCE (the discriminator's preset; ``ALGORITHMS``);
+        dataset_path: demonstrations (.npz); empty: generate them with the MPC expert (expert.npz);
+        expert_backend: simulator of the MPC expert when generating: mujoco | pybullet;
+        expert_samples: samples per generated trajectory, at 500 Hz;
+        expert_noise_seeds: generated trajectories per direction (seed 0 without noise);
+        disc_parts: comma-separated observation terms the discriminator sees (empty: the thesis's
+            37-D observation ``DEFAULT_PARTS``, without foot forces, as the thesis's code);
+        style_scale: factor on the discriminator's reward (the only reward);
+        n_epochs: epochs of the run (each: PPO iterations, an evaluation, a metrics.csv row);
+        n_iterations_per_epoch: PPO iterations per epoch;
+        n_envs: training worlds;
+        n_steps_per_env: rollout steps per world and iteration (samples: n_envs × n_steps_per_env);
+        n_eval_envs: worlds of the evaluation (deterministic policy, dataset starts);
+        n_eval_steps: steps of each evaluation (the thesis's 1000);
+        physics_threads: threads stepping the batched physics;
+        checkpoint_every: epochs between checkpoints (agent_epoch_<E>.pt and the resume point);
+        best_metric: R | episode_length picks ``agent_best.pt``;
+        torch_threads: torch's intra-op threads;
+        seed: seed of torch, numpy and the worlds' generators; the run writes <results_dir>/<seed>/;
+        results_dir: folder of the runs, one subfolder per seed;
+        options: ``ppo_<field>`` of ``PPOConfig`` (our fast defaults, ``HYPER_PARAMETERS``), ``disc_<field>``
+            of ``DiscriminatorConfig`` (left at their defaults: the algorithm's preset) and labels.
+    """
+    arguments = {k: v for k, v in locals().items() if k != "options"}
+    hyper, labels = HYPER_PARAMETERS.split(options)
+    if algorithm not in ALGORITHMS:
+        raise ValueError(f"unknown algorithm {algorithm!r}; expected one of {list(ALGORITHMS)}")
+    if best_metric not in BEST_METRICS:
+        raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
+    if not np.isfinite(style_scale) or style_scale <= 0:
+        raise ValueError(f"style_scale must be a finite number > 0, got {style_scale}")
+    check_counts(
+        n_epochs=n_epochs,
+        n_iterations_per_epoch=n_iterations_per_epoch,
+        n_envs=n_envs,
+        n_steps_per_env=n_steps_per_env,
+        n_eval_envs=n_eval_envs,
+        physics_threads=physics_threads,
+    )
+    if n_eval_steps < 2:
+        raise ValueError(f"n_eval_steps must be >= 2, got {n_eval_steps}")
+    ppo_config = HYPER_PARAMETERS.config("ppo_", hyper)
+    disc_config = preset_with_changes(algorithm, HYPER_PARAMETERS.config("disc_", hyper))
+    runner_files = ExperimentRunner(
+        Path(results_dir) / str(seed),
+        {**arguments, **hyper, "labels": labels, "discriminator": disc_config.to_dict()},
+        n_epochs,
+        checkpoint_every,
+        best_metric,
+        BEST_METRICS[best_metric],
+        RESUMABLE_KEYS,
+    )
+    if runner_files.done:
+        return runner_files.finished()
+    trainer = runner_files.begin(seed, torch_threads)
+    if trainer is None:
+        dataset = demonstrations_for(
+            env_name, dataset_path, expert_backend, expert_samples, expert_noise_seeds, seed, runner_files.run_dir
+        )
+        write_json(runner_files.run_dir / "expert_gait.json", gait_statistics(dataset))
+        parts = tuple(p.strip() for p in disc_parts.split(",")) if disc_parts else DEFAULT_PARTS
+        env_kwargs = {"dataset": dataset, "observation_groups": {"disc": parts}}  # info["obs_disc"]
+        env = BatchedLocoEnv(env_name, n_envs, seed=seed, n_threads=physics_threads, **env_kwargs)
+        eval_env = BatchedLocoEnv(
+            env_name, n_eval_envs, seed=seed + 100_000, n_threads=physics_threads, **env_kwargs
+        )
+        group = "disc"
+        agent = BatchedPPO(env.info, ppo_config, seed=seed)
+        style = StyleReward(
+            expert_pairs(env, dataset, group, disc_config, ALGORITHMS[algorithm]),
+            group,
+            2,
+            "style",
+            style_scale,
+            seed=seed,
+        )
+        runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=("style",), style=style)
+        trainer = OnPolicyTrainer(runner, WalkingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
+    return runner_files.run(trainer, log=_log)
+
+
+def expert_pairs(
+    env: BatchedLocoEnv, dataset, group: str, config: DiscriminatorConfig, variational: bool
+) -> AdversarialComponent:
+    """The discriminator on (s, s') of ``group``, its positives the dataset's consecutive rows
+    within each trajectory (the dataset is at the env's control rate, or an error says so)."""
+    if abs(dataset.dt - env.core.dt) > 1e-9:
+        raise ValueError(
+            f"the demonstrations are at dt = {dataset.dt} s, the env steps {env.core.dt} s; resample them"
+        )
+    rows = env.env.obs_from_state(
+        dataset.qpos,
+        dataset.qvel,
+        dataset.goals,
+        group=group,
+        **({"contacts": dataset.contacts} if dataset.contacts is not None else {}),
+    )
+    pairs = np.concatenate(
+        [np.concatenate([rows[s.start : s.stop - 1], rows[s.start + 1 : s.stop]], axis=1) for s in dataset.trajectory_slices()]
+    )
+    return AdversarialComponent(pairs.shape[1], config, ExpertSamples(pairs), variational)
+
+
+def _log(row: dict) -> str:
+    return (
+        f"R {row['R']:.1f} (min {row['R_min']:.1f}), length {row['episode_length']:.0f}, "
+        f"speed {row['forward_speed']:.2f} m/s, {row['touchdowns_per_s']:.1f} touchdowns/s, "
+        f"{row['env_steps']} steps, {row['wall_time']:.0f} s"
+    )
+
+
+HYPER_PARAMETERS.expose(experiment)
+
+if __name__ == "__main__":
+    from mushroom_loco.cli.experiment_args import run_experiment
+
+    run_experiment(experiment)
