@@ -3,7 +3,10 @@
 1. generate a short A1 straight-walk dataset with the MPC expert (MuJoCo, 2 noise seeds);
 2. train GAILfO (TRPO) on ``UnitreeA1.straight.torque`` for 2 seeds with the vector core;
 3. write seed-averaged curves, a results table, the foot-height (gait) plot and a video of the
-   best agent, and print where they are.
+   best agent;
+4. play the A1 policy shipped in the model zoo (``mushroom_loco.zoo``, trained with the fast
+   configuration): a video and the foot-height plot of a robot that walks, with its R, speed and
+   touchdown frequency beside the expert's; then print where everything is.
 
     python -m mushroom_loco.demo [--out outputs/demo] [--epochs 6] [--full]
 
@@ -11,6 +14,7 @@
 """
 
 import argparse
+import json
 import os
 import subprocess
 import sys
@@ -27,8 +31,10 @@ from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate 
 from mushroom_loco.plotting import plot_grid_curves, results_table  # noqa: E402
 from mushroom_loco.plotting.gait import gait_report  # noqa: E402
 from mushroom_loco.utils.files import atomic_path  # noqa: E402
+from mushroom_loco.zoo import load_policy  # noqa: E402
 
 ENV = "UnitreeA1.straight.torque"
+ZOO_POLICY = "a1_straight"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -51,7 +57,7 @@ def main(argv: list[str] | None = None) -> int:
     out = args.out
     expert_path = out / "expert_straight.npz"
     if not expert_path.exists():
-        print("1/3 generating MPC demonstrations (MuJoCo, straight, 2 noise seeds × 20 s)")
+        print("1/4 generating MPC demonstrations (MuJoCo, straight, 2 noise seeds × 20 s)")
         dataset, _ = generate(
             GenerationConfig(directions=(0.0,), n_noise_seeds=2, samples_per_trajectory=10_000)
         )
@@ -59,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
     runs = out / "runs" / "algorithm__GAILfO"
     for seed in range(args.seeds):
         print(
-            f"2/3 training GAILfO, seed {seed} "
+            f"2/4 training GAILfO, seed {seed} "
             f"({args.epochs} epochs x {args.steps_per_epoch} steps, 8 worlds)"
         )
         experiment(
@@ -75,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
             seed=seed,
             results_dir=str(runs),
         )
-    print("3/3 plots, table, gait and video")
+    print("3/4 plots, table, gait and video")
     plots = out / "plots"
     figures = [
         p
@@ -87,11 +93,33 @@ def main(argv: list[str] | None = None) -> int:
         tmp.write_text(table)
     agent = GAILfO.load(runs / "0" / "agent_best.msh")
     report = gait_report(agent, LocoEnv.make(ENV, seed=123), plots, n_steps=500)
+    print(f"4/4 the shipped policy {ZOO_POLICY!r} (model zoo): video, foot heights, gait numbers")
+    zoo = play_zoo_policy(ZOO_POLICY, out / "zoo")
     print(table)
-    for path in [*figures, plots / "results.md", report["foot_heights"], report["video"]]:
+    print(zoo["summary"])
+    for path in [*figures, plots / "results.md", report["foot_heights"], report["video"], *zoo["files"]]:
         print("wrote", path)
     print(f"done in {time.perf_counter() - t0:.0f} s")
     return 0
+
+
+def play_zoo_policy(name: str, out_dir: Path, n_steps: int = 500) -> dict:
+    """Video and foot heights of a zoo policy's deterministic episode, and its gait numbers (R over
+    1000 steps of 4 worlds, speed, touchdowns per foot) beside those of its expert."""
+    policy = load_policy(name)
+    env = LocoEnv.make(policy.entry.env_name, seed=123, **policy.env_options())
+    report = gait_report(policy.agent, env, out_dir, n_steps=n_steps)
+    metrics = policy.evaluate(n_envs=4)
+    rates = policy.entry.expert_gait.get("touchdowns_per_s")
+    expert = sum(rates) / len(rates) if rates else None
+    summary = (
+        f"zoo {name}: R {metrics['R']:.1f} over {metrics['episode_length']:.0f} steps, "
+        f"{metrics['forward_speed']:.2f} m/s, {metrics['touchdowns_per_s']:.2f} touchdowns/s per foot"
+        + (f" (expert {expert:.2f})" if expert else "")
+    )
+    with atomic_path(out_dir / "metrics.json") as tmp:
+        tmp.write_text(json.dumps(metrics, indent=1))
+    return {"summary": summary, "files": [report["foot_heights"], report["video"], out_dir / "metrics.json"]}
 
 
 if __name__ == "__main__":

@@ -24,6 +24,7 @@ import torch.nn as nn
 from mushroom_rl.core import Agent, MDPInfo
 
 from mushroom_loco.algorithms.checkpoint import (
+    CheckpointError,
     load_checkpoint,
     mdp_info_from_state,
     mdp_info_state,
@@ -34,6 +35,7 @@ from mushroom_loco.algorithms.normalization import RunningStandardizer
 from mushroom_loco.algorithms.rollout_storage import RolloutStorage
 
 SCHEDULES = ("adaptive", "fixed")
+POLICY_KEYS = ("actor.", "log_std", "obs_normalizer.")  # what acting needs of ActorCritic's state
 
 
 @dataclass(frozen=True)
@@ -352,9 +354,25 @@ class BatchedPPO(Agent):
         return dist.mean + dist.stddev * torch.randn(dist.mean.shape, generator=self.generator)
 
     # saving ----------------------------------------------------------------------------------
-    def save(self, path: str | Path) -> Path:
+    def save(self, path: str | Path, policy_only: bool = False) -> Path:
         """Write every state (networks, normalizers, optimizer, lr, sampling RNG, config) to a
-        checkpoint that loads with ``torch.load(weights_only=True)``; the rollout storage is not saved."""
+        checkpoint that loads with ``torch.load(weights_only=True)``; the rollout storage is not saved.
+        ``policy_only``: a deployment file (the model zoo's): the actor, its observation normalizer
+        and log σ, no critics or optimizer (a fraction of the size; it acts but cannot train on)."""
+        if policy_only:
+            return save_checkpoint(
+                path,
+                {
+                    "agent_class": type(self).__name__,
+                    "mdp_info": mdp_info_state(self.mdp_info),
+                    "config": self.config.to_dict(),
+                    "critic_obs_dim": self.critic_obs_dim,
+                    "seed": self.seed,
+                    "policy": {
+                        k: v for k, v in self.model.state_dict().items() if k.startswith(POLICY_KEYS)
+                    },
+                },
+            )
         return save_checkpoint(
             path,
             {
@@ -382,6 +400,11 @@ class BatchedPPO(Agent):
             critic_obs_dim=payload["critic_obs_dim"],
             seed=payload["seed"],
         )
+        if "policy" in payload:  # a deployment file: the actor part only
+            missing, _ = agent.model.load_state_dict(payload["policy"], strict=False)
+            if any(key.startswith(POLICY_KEYS) for key in missing):
+                raise CheckpointError(f"{path}: the policy file lacks {sorted(missing)}")
+            return agent
         agent.model.load_state_dict(payload["model"])
         agent.optimizer.load_state_dict(payload["optimizer"])
         agent.lr = payload["lr"]

@@ -38,6 +38,7 @@ COMMANDS = {
         "mushroom_loco.cli.play",
         "run a checkpoint in the interactive viewer, or write an MP4 of it (no display / --video)",
     ),
+    "zoo": Command("mushroom_loco.cli.zoo", "list the trained policies shipped in the package, or show one"),
     "import": Command(
         "mushroom_loco.cli.import_motion", "convert a motion file into a validated dataset (.npz)"
     ),

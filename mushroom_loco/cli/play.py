@@ -21,7 +21,10 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         prog=prog, description=__doc__.replace("``", ""), formatter_class=HelpFormatter
     )
     parser.add_argument(
-        "checkpoint", type=Path, help="BatchedPPO checkpoint (.pt, APEX runs) or GAIL-family agent (.msh)"
+        "checkpoint",
+        type=Path,
+        help="BatchedPPO checkpoint (.pt), GAIL-family agent (.msh), or the name of a zoo policy "
+        "(mushroom-loco zoo lists them)",
     )
     parser.add_argument("--env", help="env name (default: env_name of the config.json beside the checkpoint)")
     parser.add_argument(
@@ -59,13 +62,10 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
 
 def main(argv: list[str], prog: str) -> int:
     args = build_parser(prog).parse_args(argv)
-    if not args.checkpoint.is_file():
-        raise CommandError(f"no checkpoint at {args.checkpoint}")
-    config = _run_config(args.checkpoint)
-    env_name = args.env or config.get("env_name")
-    if not env_name:
-        raise CommandError(f"no config.json with env_name beside {args.checkpoint}; pass --env NAME")
-    env_options = {**env_options_of_run(config), **parse_key_values(args.env_option, "--env-option")}
+    zoo_name = _zoo_name(args.checkpoint)
+    if zoo_name is None and not args.checkpoint.is_file():
+        raise CommandError(f"no checkpoint at {args.checkpoint}, and no zoo policy of that name")
+    config = {} if zoo_name else _run_config(args.checkpoint)
     video = args.video if args.video is not None or has_display() else Path("play.mp4")
     if video is not None:
         os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: offscreen without a display
@@ -73,8 +73,18 @@ def main(argv: list[str], prog: str) -> int:
     from mushroom_loco.environments import UnknownEnvironmentError
     from mushroom_loco.viewer import PlayError, load_agent, play
 
+    if zoo_name:
+        from mushroom_loco.zoo import load_policy
+
+        policy = load_policy(zoo_name)
+        env_name, run_options, agent = args.env or policy.entry.env_name, policy.env_options(), policy.agent
+    else:
+        env_name, run_options, agent = args.env or config.get("env_name"), env_options_of_run(config), None
+    if not env_name:
+        raise CommandError(f"no config.json with env_name beside {args.checkpoint}; pass --env NAME")
+    env_options = {**run_options, **parse_key_values(args.env_option, "--env-option")}
     try:
-        agent = load_agent(args.checkpoint)
+        agent = agent or load_agent(args.checkpoint)
         written = play(
             agent,
             env_name,
@@ -128,6 +138,15 @@ def _map_env_options(config: dict) -> dict:
     if config.get("clip"):
         options["clip"] = config["clip"]
     return options
+
+
+def _zoo_name(checkpoint: Path) -> str | None:
+    """``checkpoint`` as a zoo policy's name (a bare name that is no file), else None."""
+    if checkpoint.is_file() or len(checkpoint.parts) != 1 or checkpoint.suffix:
+        return None
+    from mushroom_loco.zoo import ZOO
+
+    return str(checkpoint) if str(checkpoint) in ZOO else None
 
 
 def _run_config(checkpoint: Path) -> dict:

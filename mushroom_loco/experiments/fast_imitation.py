@@ -12,6 +12,7 @@ dataset starts: R, episode length, forward speed, touchdowns per foot, trunk hei
 every ``ExperimentRunner`` run (``agent_*.pt`` load with ``BatchedPPO.load``, weights_only).
 """
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -61,6 +62,7 @@ def experiment(
     expert_noise_seeds: int = 3,
     disc_parts: str = "",
     style_scale: float = 1.0,
+    task_reward: float = 0.0,
     n_epochs: int = 20,
     n_iterations_per_epoch: int = 10,
     n_envs: int = 64,
@@ -86,7 +88,11 @@ def experiment(
         expert_noise_seeds: generated trajectories per direction (seed 0 without noise);
         disc_parts: comma-separated observation terms the discriminator sees (empty: the thesis's
             37-D observation ``DEFAULT_PARTS``, without foot forces, as the thesis's code);
-        style_scale: factor on the discriminator's reward (the only reward);
+        style_scale: factor on the discriminator's reward;
+        task_reward: 0 (default): pure imitation, the discriminator's reward is the only one; > 0: the
+            env's velocity-tracking reward exp(−‖v* − v‖²) as a second reward group "task" with its own
+            critic, weighted ``task_reward`` against the style group's 1 (AMP's setting, not the
+            thesis's: it rewards the very quantity R measures);
         n_epochs: epochs of the run (each: PPO iterations, an evaluation, a metrics.csv row);
         n_iterations_per_epoch: PPO iterations per epoch;
         n_envs: training worlds;
@@ -110,6 +116,8 @@ def experiment(
         raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
     if not np.isfinite(style_scale) or style_scale <= 0:
         raise ValueError(f"style_scale must be a finite number > 0, got {style_scale}")
+    if not np.isfinite(task_reward) or task_reward < 0:
+        raise ValueError(f"task_reward must be a finite number >= 0, got {task_reward}")
     check_counts(
         n_epochs=n_epochs,
         n_iterations_per_epoch=n_iterations_per_epoch,
@@ -121,6 +129,9 @@ def experiment(
     if n_eval_steps < 2:
         raise ValueError(f"n_eval_steps must be >= 2, got {n_eval_steps}")
     ppo_config = HYPER_PARAMETERS.config("ppo_", hyper)
+    groups = ("style", "task") if task_reward > 0 else ("style",)
+    if task_reward > 0:
+        ppo_config = replace(ppo_config, reward_group_weights=(1.0, float(task_reward)))
     disc_config = preset_with_changes(algorithm, HYPER_PARAMETERS.config("disc_", hyper))
     runner_files = ExperimentRunner(
         Path(results_dir) / str(seed),
@@ -141,6 +152,8 @@ def experiment(
         write_json(runner_files.run_dir / "expert_gait.json", gait_statistics(dataset))
         parts = tuple(p.strip() for p in disc_parts.split(",")) if disc_parts else DEFAULT_PARTS
         env_kwargs = {"dataset": dataset, "observation_groups": {"disc": parts}}  # info["obs_disc"]
+        if task_reward > 0:
+            env_kwargs["reward"] = {"velocity_tracking": 1.0}
         env = BatchedLocoEnv(env_name, n_envs, seed=seed, n_threads=physics_threads, **env_kwargs)
         eval_env = BatchedLocoEnv(
             env_name, n_eval_envs, seed=seed + 100_000, n_threads=physics_threads, **env_kwargs
@@ -155,7 +168,7 @@ def experiment(
             style_scale,
             seed=seed,
         )
-        runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=("style",), style=style)
+        runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=groups, style=style)
         trainer = OnPolicyTrainer(runner, WalkingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
     return runner_files.run(trainer, log=_log)
 

@@ -1,5 +1,11 @@
 """Seed-averaged curves: mean and 95 % Student-t interval over seeds, against epochs or samples;
-one figure per grid axis, or one per column with a panel per value of an axis (e.g. per gait)."""
+one figure per grid axis, or one per column with a panel per value of an axis (e.g. per gait).
+
+With fewer than ``MIN_SEEDS_FOR_BAND`` seeds a t-interval is mostly its t-factor (12.7 for two
+seeds) and leaves the metric's range (R < 0), so the seeds themselves are drawn instead; with more,
+the band is clipped to the metric's range where one is known (``METRIC_RANGES``). The legend says
+which.
+"""
 
 from __future__ import annotations
 
@@ -10,6 +16,25 @@ from scipy import stats
 
 from mushroom_loco.plotting.results import Results, ResultsError, as_results, grid_axes, ordered, split_by
 from mushroom_loco.utils.files import atomic_path
+
+MIN_SEEDS_FOR_BAND = 3
+# the ranges metrics cannot leave, by column-name prefix (the thesis's R is a sum of at most 1000 terms in [0, 1])
+METRIC_RANGES = {
+    "R": (0.0, 1000.0),
+    "length": (0.0, np.inf),
+    "episode_length": (0.0, np.inf),
+    "fall_rate": (0.0, 1.0),
+    "disc_acc": (0.0, 1.0),
+    "vel_rms": (0.0, np.inf),
+    "height_rms": (0.0, np.inf),
+    "touchdowns_per_s": (0.0, np.inf),
+}
+
+
+def metric_range(column: str) -> tuple[float, float] | None:
+    """The range of ``column`` (``METRIC_RANGES``, longest matching prefix), or None if unknown."""
+    matches = [k for k in METRIC_RANGES if column == k or column.startswith(k + "_")]
+    return METRIC_RANGES[max(matches, key=len)] if matches else None
 
 
 def seed_average(runs: list[dict[str, np.ndarray]], column: str, x: str = "epoch"):
@@ -44,10 +69,21 @@ def _pyplot():
 
 
 def _draw(ax, lines: dict[str, list[dict[str, np.ndarray]]], column: str, x: str) -> None:
-    """One mean line with its 95 % band per entry of ``lines``."""
+    """One mean line per entry of ``lines`` with its 95 % band (clipped to the metric's range), or
+    with its seeds as thin lines when there are fewer than ``MIN_SEEDS_FOR_BAND``."""
+    bounds = metric_range(column)
     for label, runs in lines.items():
         xs, mean, low, high = seed_average(runs, column, x)
-        ax.plot(xs, mean, label=f"{label} (n={len(runs)})")
+        if len(runs) < MIN_SEEDS_FOR_BAND:
+            (line,) = ax.plot(xs, mean, label=f"{label} (mean, n={len(runs)}; thin: the seeds)")
+            for run in runs:
+                ax.plot(xs, run[column][: len(xs)], color=line.get_color(), lw=0.7, alpha=0.5)
+            continue
+        clipped = ""
+        if bounds is not None:
+            low, high = np.clip(low, *bounds), np.clip(high, *bounds)
+            clipped = f", 95 % CI clipped to [{bounds[0]:g}, {bounds[1]:g}]"
+        ax.plot(xs, mean, label=f"{label} (n={len(runs)}{clipped})")
         ax.fill_between(xs, low, high, alpha=0.25)
     ax.set_xlabel(x.replace("_", " "))
     ax.grid(alpha=0.3)
@@ -79,7 +115,7 @@ def plot_grid_curves(
         }
         _draw(ax, lines, column, x)
         ax.set_ylabel(column)
-        ax.set_title(f"{column} by {axis} (mean, 95 % CI over seeds)")
+        ax.set_title(f"{column} by {axis} (mean over seeds; band or seeds: legend)")
         written.append(_save(fig, Path(out_dir) / f"{column}_by_{axis}.png"))
     return written
 
@@ -106,6 +142,6 @@ def plot_panel_curves(
             _draw(ax, {label: runs for (label, v), runs in sorted(groups.items()) if v == value}, column, x)
             ax.set_title(f"{panel} {value}")
         axes[0, 0].set_ylabel(column)
-        fig.suptitle(f"{column} (mean, 95 % CI over seeds)")
+        fig.suptitle(f"{column} (mean over seeds; band or seeds: legend)")
         written.append(_save(fig, Path(out_dir) / f"{column}_by_{panel}.png"))
     return written

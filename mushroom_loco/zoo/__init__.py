@@ -1,0 +1,113 @@
+"""The model zoo: trained policies shipped inside the package, so a walking robot is one call away.
+
+Each entry is three files in ``zoo/policies/``: ``<name>.pt`` (a ``BatchedPPO`` deployment file —
+actor, observation normalizer, log σ; ``torch.load(weights_only=True)``), ``<name>.json`` (the env
+it runs in, how it was trained, the metrics it reached and the command that made them) and, for
+envs that start from demonstrations, ``<name>_starts.npz`` (the start states: the first 45 % of the
+expert trajectories it was trained from, a validated ``TrajectoryDataset``).
+
+    from mushroom_loco.zoo import load_policy
+    policy = load_policy("a1_straight")
+    env = policy.make_env(n_envs=8, seed=0)     # a BatchedLocoEnv of its task
+    metrics = policy.evaluate(n_envs=8)         # WalkingEvaluator / TrackingEvaluator numbers
+
+``mushroom-loco zoo`` lists the entries; ``mushroom-loco play a1_straight --video a1.mp4`` films one.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from mushroom_loco.registry import Registry, UnknownNameError
+
+POLICY_DIR = Path(__file__).resolve().parent / "policies"
+
+
+class ZooError(UnknownNameError):
+    """An unknown zoo policy, or one whose files are missing."""
+
+
+@dataclass(frozen=True)
+class ZooEntry:
+    """What a shipped policy needs to run: its env and the files beside it (read from its JSON)."""
+
+    name: str
+    env_name: str
+    env_options: dict = field(default_factory=dict)
+    evaluator: str = "walking"  # walking (A1: R, gait) | tracking (Go2: velocity / height RMS)
+    start_states: str | None = None  # file name in POLICY_DIR of the demonstrations' start states
+    description: str = ""
+    metrics: dict = field(default_factory=dict)
+    training: dict = field(default_factory=dict)
+    expert_gait: dict = field(default_factory=dict)  # the demonstrations' touchdowns per foot and duty factor
+
+    @property
+    def policy_path(self) -> Path:
+        return POLICY_DIR / f"{self.name}.pt"
+
+
+def _read_entries() -> Registry[ZooEntry]:
+    registry: Registry[ZooEntry] = Registry("zoo policy", error=ZooError)
+    for card in sorted(POLICY_DIR.glob("*.json")):
+        data = json.loads(card.read_text())
+        known = {f for f in ZooEntry.__dataclass_fields__}
+        registry.register(card.stem, ZooEntry(**{k: v for k, v in data.items() if k in known}))
+    return registry
+
+
+ZOO = _read_entries()
+
+
+class ZooPolicy:
+    """A loaded zoo policy: the agent (deterministic by default) and its entry."""
+
+    def __init__(self, entry: ZooEntry) -> None:
+        from mushroom_loco.algorithms import BatchedPPO
+
+        if not entry.policy_path.is_file():
+            raise ZooError(f"zoo policy {entry.name!r} has no weights at {entry.policy_path}")
+        self.entry = entry
+        self.agent = BatchedPPO.load(entry.policy_path)
+        self.agent.deterministic = True
+
+    def env_options(self) -> dict:
+        """Keyword arguments of ``LocoEnv.make`` for the policy's env (start states loaded)."""
+        options = dict(self.entry.env_options)
+        if self.entry.start_states:
+            from mushroom_loco.datasets import load_dataset
+
+            options["dataset"] = load_dataset(POLICY_DIR / self.entry.start_states, robot=_robot(self.entry))
+            options["init_fraction"] = 1.0  # the file holds the start fraction only
+        return options
+
+    def make_env(self, n_envs: int = 1, seed: int = 0, n_threads: int = 1):
+        from mushroom_loco.environments.vector import BatchedLocoEnv
+
+        return BatchedLocoEnv(self.entry.env_name, n_envs, seed=seed, n_threads=n_threads, **self.env_options())
+
+    def evaluate(self, n_envs: int = 8, n_steps: int = 1000, seed: int = 0) -> dict[str, float]:
+        """The entry's metrics measured again: deterministic, ``n_envs`` worlds × ``n_steps``."""
+        env = self.make_env(n_envs, seed)
+        if self.entry.evaluator == "tracking":
+            from mushroom_loco.evaluation.tracking import TrackingEvaluator
+
+            return TrackingEvaluator(env, n_steps)(self.agent)
+        from mushroom_loco.evaluation.walking import WalkingEvaluator
+
+        return WalkingEvaluator(env, n_steps)(self.agent)
+
+
+def _robot(entry: ZooEntry):
+    from mushroom_loco.robots import get_robot
+
+    return get_robot({"UnitreeA1": "a1", "UnitreeGo2": "go2", "UnitreeG1": "g1"}[entry.env_name.split(".")[0]])
+
+
+def load_policy(name: str) -> ZooPolicy:
+    """The shipped policy ``name`` (see ``ZOO.names()``)."""
+    return ZooPolicy(ZOO.get(name))
+
+
+__all__ = ["POLICY_DIR", "ZOO", "ZooEntry", "ZooError", "ZooPolicy", "load_policy"]

@@ -1,0 +1,114 @@
+"""Put a finished run's best agent into the model zoo: its deployment weights, its start states,
+and a JSON card with the env, the training run's facts and the metrics measured here.
+
+    python -m mushroom_loco.zoo.export RUN_DIR --name a1_straight [--description TEXT]
+
+RUN_DIR is ``<results_dir>/<seed>`` of a ``fast_imitation`` run (A1) or an ``apex`` run (Go2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from mushroom_loco.utils.files import atomic_path
+from mushroom_loco.zoo import POLICY_DIR, ZooEntry, ZooPolicy
+
+START_FRACTION = 0.45  # the A1 env's init_fraction: start states come from this part of each trajectory
+
+
+def start_states(dataset, fraction: float = START_FRACTION):
+    """The first ``fraction`` of each trajectory: all a dataset-start env ever draws from."""
+    from mushroom_loco.datasets import TrajectoryDataset
+
+    keep = [np.arange(s.start, s.start + max(2, int(fraction * (s.stop - s.start)))) for s in dataset.trajectory_slices()]
+    rows = np.concatenate(keep)
+    lengths = np.cumsum([len(k) for k in keep])[:-1]
+    arrays = {
+        name: getattr(dataset, name)[rows]
+        for name in ("qpos", "qvel", "actions", "goals", "feet_pos", "contacts")
+        if getattr(dataset, name, None) is not None
+    }
+    return TrajectoryDataset(
+        robot=dataset.robot,
+        dt=dataset.dt,
+        split_points=np.r_[0, lengths, len(rows)],
+        action_mode=dataset.action_mode,
+        metadata={**dataset.metadata, "zoo_start_fraction": fraction},
+        **arrays,
+    )
+
+
+def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 16) -> dict:
+    from mushroom_loco.algorithms import BatchedPPO
+    from mushroom_loco.cli.play import env_options_of_run
+    from mushroom_loco.datasets import save_dataset
+
+    config = json.loads((run_dir / "config.json").read_text())
+    best = json.loads((run_dir / "best.json").read_text())
+    env_name = config["env_name"]
+    agent = BatchedPPO.load(run_dir / "agent_best.pt")
+    POLICY_DIR.mkdir(parents=True, exist_ok=True)
+    agent.save(POLICY_DIR / f"{name}.pt", policy_only=True)
+    card = {
+        "name": name,
+        "env_name": env_name,
+        "env_options": env_options_of_run(config),
+        "evaluator": "tracking" if env_name.startswith("UnitreeGo2") else "walking",
+        "description": description,
+    }
+    if env_name.startswith("UnitreeA1"):
+        from mushroom_loco.datasets import load_dataset
+        from mushroom_loco.evaluation.walking import gait_statistics
+
+        dataset_path = config.get("dataset_path") or str(run_dir / "expert.npz")
+        dataset = load_dataset(dataset_path)
+        card["start_states"] = f"{name}_starts.npz"
+        save_dataset(start_states(dataset), POLICY_DIR / card["start_states"])
+        card["expert_gait"] = gait_statistics(dataset)
+    metrics_rows = (run_dir / "metrics.csv").read_text().splitlines()
+    header = metrics_rows[0].split(",")
+    best_row = dict(zip(header, metrics_rows[best["epoch"]].split(",")))
+    card["training"] = {
+        "experiment": config.get("algorithm") or config.get("method"),
+        "run": str(run_dir),
+        "best_epoch": best["epoch"],
+        "env_steps_to_best": int(float(best_row["env_steps"])) if "env_steps" in best_row else None,
+        "wall_time_to_best_s": float(best_row.get("wall_time", "nan")),
+        "config": {k: v for k, v in config.items() if k not in ("results_dir",)},
+    }
+    with atomic_path(POLICY_DIR / f"{name}.json") as tmp:  # a card without metrics, to evaluate from
+        tmp.write_text(json.dumps(card, indent=1))
+    start = time.perf_counter()
+    metrics = ZooPolicy(ZooEntry(**{k: v for k, v in card.items() if k in ZooEntry.__dataclass_fields__})).evaluate(
+        n_envs=n_eval_envs, n_steps=1000 if card["evaluator"] == "walking" else 500
+    )
+    card["metrics"] = {k: round(float(v), 4) for k, v in metrics.items()}
+    card["metrics_command"] = (
+        f"mushroom_loco.zoo.load_policy({name!r}).evaluate(n_envs={n_eval_envs}) "
+        f"({time.perf_counter() - start:.0f} s here)"
+    )
+    with atomic_path(POLICY_DIR / f"{name}.json") as tmp:
+        tmp.write_text(json.dumps(card, indent=1))
+    return card
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("run_dir", type=Path)
+    parser.add_argument("--name", required=True)
+    parser.add_argument("--description", default="")
+    parser.add_argument("--eval-envs", type=int, default=16)
+    args = parser.parse_args(argv)
+    card = export(args.run_dir, args.name, args.description, args.eval_envs)
+    print(json.dumps(card["metrics"], indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
