@@ -95,6 +95,7 @@ class OnPolicyRunner:
                 actions = self.agent.act(obs, critic_obs)
                 obs, reward, absorbing, info = self.env.step(actions)
                 if self.style is not None:
+                    info["absorbing"] = absorbing  # falls: the absorbing-state treatment reads them
                     info[f"reward_group_{self.style.reward_group}"] = self.style.step(info)
                 rewards, critic_obs = self._group_rewards(reward, info), info.get("obs_critic", obs)
                 self.agent.process_step(rewards, absorbing, info["timeout"], critic_obs)

@@ -19,7 +19,9 @@ import numpy as np
 
 from mushroom_loco.algorithms.adversarial import AdversarialComponent, DiscriminatorConfig, ExpertSamples
 from mushroom_loco.algorithms.adversarial import preset_with_changes
+from mushroom_loco.algorithms.adversarial.absorbing import AbsorbingStyleReward, with_indicator
 from mushroom_loco.algorithms.adversarial.batched import StyleReward
+from mushroom_loco.algorithms.behavior_cloning import clone_behaviour
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
 from mushroom_loco.environments.observation import DEFAULT_PARTS
@@ -63,6 +65,8 @@ def experiment(
     disc_parts: str = "",
     style_scale: float = 1.0,
     task_reward: float = 0.0,
+    absorbing: bool = False,
+    bc_epochs: int = 0,
     n_epochs: int = 20,
     n_iterations_per_epoch: int = 10,
     n_envs: int = 64,
@@ -93,6 +97,11 @@ def experiment(
             env's velocity-tracking reward exp(−‖v* − v‖²) as a second reward group "task" with its own
             critic, weighted ``task_reward`` against the style group's 1 (AMP's setting, not the
             thesis's: it rewards the very quantity R measures);
+        absorbing: the absorbing-state treatment of falls (Kostrikov et al. 2019,
+            ``adversarial.absorbing``): the discriminator scores the state after a fall, whose
+            value the falling step receives; pair it with a reward that can be negative (disc_reward=logit);
+        bc_epochs: > 0: warm-start the actor by behaviour cloning on the demonstrations' actions for
+            this many passes (``behavior_cloning``; then the run also uses the expert's actions);
         n_epochs: epochs of the run (each: PPO iterations, an evaluation, a metrics.csv row);
         n_iterations_per_epoch: PPO iterations per epoch;
         n_envs: training worlds;
@@ -116,6 +125,8 @@ def experiment(
         raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
     if not np.isfinite(style_scale) or style_scale <= 0:
         raise ValueError(f"style_scale must be a finite number > 0, got {style_scale}")
+    if not isinstance(bc_epochs, int) or bc_epochs < 0:
+        raise ValueError(f"bc_epochs must be an integer >= 0, got {bc_epochs!r}")
     if not np.isfinite(task_reward) or task_reward < 0:
         raise ValueError(f"task_reward must be a finite number >= 0, got {task_reward}")
     check_counts(
@@ -160,24 +171,24 @@ def experiment(
         )
         group = "disc"
         agent = BatchedPPO(env.info, ppo_config, seed=seed)
-        style = StyleReward(
-            expert_pairs(env, dataset, group, disc_config, ALGORITHMS[algorithm]),
-            group,
-            2,
-            "style",
-            style_scale,
-            seed=seed,
-        )
+        if bc_epochs > 0:
+            warm_start(agent, env, dataset, bc_epochs, seed, runner_files.run_dir)
+        pairs = expert_pairs(env, dataset, group)
+        if absorbing:
+            pairs = with_indicator(pairs, 2)
+        component = AdversarialComponent(pairs.shape[1], disc_config, ExpertSamples(pairs), ALGORITHMS[algorithm])
+        if absorbing:
+            style = AbsorbingStyleReward(component, group, 2, ppo_config.gamma, "style", style_scale, seed=seed)
+        else:
+            style = StyleReward(component, group, 2, "style", style_scale, seed=seed)
         runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=groups, style=style)
         trainer = OnPolicyTrainer(runner, WalkingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
     return runner_files.run(trainer, log=_log)
 
 
-def expert_pairs(
-    env: BatchedLocoEnv, dataset, group: str, config: DiscriminatorConfig, variational: bool
-) -> AdversarialComponent:
-    """The discriminator on (s, s') of ``group``, its positives the dataset's consecutive rows
-    within each trajectory (the dataset is at the env's control rate, or an error says so)."""
+def expert_pairs(env: BatchedLocoEnv, dataset, group: str) -> np.ndarray:
+    """(s, s') rows of ``group``: the dataset's consecutive rows within each trajectory, the
+    discriminator's positives (the dataset is at the env's control rate, or an error says so)."""
     if abs(dataset.dt - env.core.dt) > 1e-9:
         raise ValueError(
             f"the demonstrations are at dt = {dataset.dt} s, the env steps {env.core.dt} s; resample them"
@@ -192,7 +203,20 @@ def expert_pairs(
     pairs = np.concatenate(
         [np.concatenate([rows[s.start : s.stop - 1], rows[s.start + 1 : s.stop]], axis=1) for s in dataset.trajectory_slices()]
     )
-    return AdversarialComponent(pairs.shape[1], config, ExpertSamples(pairs), variational)
+    return pairs
+
+
+def warm_start(agent: BatchedPPO, env: BatchedLocoEnv, dataset, epochs: int, seed: int, run_dir: Path) -> None:
+    """Behaviour cloning of the demonstrations' (observation, action) rows; its errors in bc.json."""
+    if dataset.actions is None:
+        raise ValueError("bc_epochs needs demonstrations with actions; these have none")
+    if dataset.action_mode != env.env.control.name:
+        raise ValueError(
+            f"the demonstrations hold {dataset.action_mode!r} actions, the env is controlled by "
+            f"{env.env.control.name!r}; behaviour cloning needs the same"
+        )
+    observations = env.env.obs_from_state(dataset.qpos, dataset.qvel, dataset.goals)
+    write_json(run_dir / "bc.json", clone_behaviour(agent, observations, dataset.actions, epochs, seed=seed))
 
 
 def _log(row: dict) -> str:

@@ -42,6 +42,7 @@ from mushroom_loco.registry import Registry
 
 __all__ = [
     "ALGORITHMS",
+    "THESIS_CODE_VAILFO",
     "HYPER_PARAMETERS",
     "ImitationTrainer",
     "experiment",
@@ -63,6 +64,34 @@ HYPER_PARAMETERS = HyperParameters(
         "policy_": PolicyOptimizerConfig(std_0=0.5),
         "disc_": DiscriminatorConfig(),
     }
+)
+
+# The configuration of the thesis's public code (tja72/IRL_unitreeA1 on imitation_lib, read for
+# issue 16; docs/thesis_mdp.md): what its text does not state. Experiment keyword arguments; the
+# launcher's ``faithful`` grid runs them. Left as ours: one expert batch of 1000 drawn per update
+# (theirs: without replacement, the same here in expectation), the standardizer updated once per
+# fit (theirs: on every forward pass), its foot-force window reset per episode, NormcInitializer.
+THESIS_CODE_VAILFO = dict(
+    algorithm="VAILfO",
+    foot_forces=True,  # 49-D policy input: 37 + 12 foot contact forces; the discriminator sees 37
+    policy_std_0=1.0,
+    policy_activation="relu",
+    policy_critic_lr=1e-4,
+    policy_critic_batch_size=256,
+    policy_critic_epochs=5,  # mushroom-rl TRPO's default critic_fit_params
+    policy_lam=0.97,
+    policy_max_kl=5e-3,
+    policy_n_epochs_cg=25,
+    policy_cg_damping=0.1,
+    policy_ent_coeff=1e-3,
+    policy_standardize=True,  # one running standardizer for policy and critic inputs
+    disc_hidden="256",  # VAIL encoder [256] → z 128
+    disc_activation="relu",
+    disc_entropy_coef=0.0,
+    disc_lr=5e-5,
+    disc_batch_size=2000,  # 1000 policy + 1000 expert pairs: one Adam step
+    disc_fit_every=3,
+    disc_info_constraint=1.0,  # the thesis text's I_c (its launchers also tried 0.1, 0.5, 0.01)
 )
 
 
