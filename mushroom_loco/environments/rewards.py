@@ -96,6 +96,13 @@ def _velocity_tracking(ctx: RewardContext) -> np.ndarray:
     return velocity_tracking_metric(ctx.target_velocity_xy, ctx.base_velocity_xy)
 
 
+def _velocity_tracking_sharp(ctx: RewardContext) -> np.ndarray:
+    """exp(−‖v* − v‖² / 0.25), legged_gym's kernel: standing still on a 0.5 m/s goal earns 0.35
+    of it, not the 0.77 the thesis metric's exp(−‖·‖²) gives, so a task reward built on it pays to walk."""
+    error = np.sum(np.square(ctx.target_velocity_xy - ctx.base_velocity_xy), axis=-1)
+    return np.exp(-error / 0.25)
+
+
 def _alive(ctx: RewardContext) -> np.ndarray:
     return 1.0 - np.asarray(ctx.absorbing, dtype=float)
 
@@ -119,6 +126,7 @@ def _torques(ctx: RewardContext) -> np.ndarray:
 
 REWARD_TERMS: Registry[Callable[..., RewardTerm]] = Registry("reward term")
 REWARD_TERMS.register("velocity_tracking", lambda: FunctionTerm(_velocity_tracking))
+REWARD_TERMS.register("velocity_tracking_sharp", lambda: FunctionTerm(_velocity_tracking_sharp))
 REWARD_TERMS.register("alive", lambda: FunctionTerm(_alive))
 REWARD_TERMS.register("action_magnitude", lambda: FunctionTerm(_action_magnitude))
 REWARD_TERMS.register("action_rate", lambda: FunctionTerm(_action_rate))

@@ -25,13 +25,15 @@ def touchdowns_per_second(contacts: np.ndarray, dt: float) -> np.ndarray:
     return rises / (len(contacts) * dt)
 
 
-def gait_statistics(dataset) -> dict[str, object]:
-    """Touchdown frequency per foot (mean over trajectories) and duty factor of a dataset."""
-    if dataset.contacts is None:
-        raise ValueError("the dataset stores no foot contacts")
+def gait_statistics(dataset, contacts: np.ndarray | None = None) -> dict[str, object]:
+    """Touchdown frequency per foot (mean over trajectories) and duty factor of a dataset, from its
+    ``contacts`` or from ``contacts`` given (T, n_feet) for its rows (e.g. ``reference_contacts``)."""
+    contacts_all = dataset.contacts if contacts is None else np.asarray(contacts, dtype=bool)
+    if contacts_all is None:
+        raise ValueError("the dataset stores no foot contacts; pass contacts=")
     rates, duty = [], []
     for part in dataset.trajectory_slices():
-        contacts = dataset.contacts[part]
+        contacts = contacts_all[part]
         rates.append(touchdowns_per_second(contacts, dataset.dt))
         duty.append(np.mean(contacts, axis=0))
     return {
@@ -57,6 +59,7 @@ class WalkingEvaluator:
         self.env, self.n_steps, self.record_world = env, int(n_steps), record_world
         core = env.core
         self._lin_vel, self._z = core._idx.lin_vel, core._z
+        self._heading_goal = bool(getattr(core, "_heading_goal", False))
         self.recording: dict[str, np.ndarray] = {}
 
     def __call__(self, agent) -> dict[str, float]:
@@ -79,7 +82,9 @@ class WalkingEvaluator:
             direction = core.target_velocity / np.maximum(
                 np.linalg.norm(core.target_velocity, axis=1, keepdims=True), 1e-9
             )
-            velocity = core.qvel[:, self._lin_vel][:, :2]
+            velocity = core.qvel[:, self._lin_vel]
+            # the goal's frame: the world (A1 directions) or the heading (velocity commands)
+            velocity = (view.to_heading(velocity) if self._heading_goal else velocity)[:, :2]
             r_sum += np.where(alive, info["tracking_reward"], 0.0)
             speed_sum += np.where(alive, np.sum(velocity * direction, axis=1), 0.0)
             height_sum += np.where(alive, core.qpos[:, self._z], 0.0)

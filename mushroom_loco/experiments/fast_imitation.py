@@ -93,8 +93,8 @@ def experiment(
         disc_parts: comma-separated observation terms the discriminator sees (empty: the thesis's
             37-D observation ``DEFAULT_PARTS``, without foot forces, as the thesis's code);
         style_scale: factor on the discriminator's reward;
-        task_reward: 0 (default): pure imitation, the discriminator's reward is the only one; > 0: the
-            env's velocity-tracking reward exp(−‖v* − v‖²) as a second reward group "task" with its own
+        task_reward: 0 (default): pure imitation, the discriminator's reward is the only one; > 0: a
+            velocity-tracking reward exp(−‖v* − v‖²/0.25) as a second reward group "task" with its own
             critic, weighted ``task_reward`` against the style group's 1 (AMP's setting, not the
             thesis's: it rewards the very quantity R measures);
         absorbing: the absorbing-state treatment of falls (Kostrikov et al. 2019,
@@ -164,7 +164,7 @@ def experiment(
         parts = tuple(p.strip() for p in disc_parts.split(",")) if disc_parts else DEFAULT_PARTS
         env_kwargs = {"dataset": dataset, "observation_groups": {"disc": parts}}  # info["obs_disc"]
         if task_reward > 0:
-            env_kwargs["reward"] = {"velocity_tracking": 1.0}
+            env_kwargs["reward"] = {"velocity_tracking_sharp": 1.0}
         env = BatchedLocoEnv(env_name, n_envs, seed=seed, n_threads=physics_threads, **env_kwargs)
         eval_env = BatchedLocoEnv(
             env_name, n_eval_envs, seed=seed + 100_000, n_threads=physics_threads, **env_kwargs

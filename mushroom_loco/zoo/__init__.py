@@ -88,15 +88,18 @@ class ZooPolicy:
         return BatchedLocoEnv(self.entry.env_name, n_envs, seed=seed, n_threads=n_threads, **self.env_options())
 
     def evaluate(self, n_envs: int = 8, n_steps: int = 1000, seed: int = 0) -> dict[str, float]:
-        """The entry's metrics measured again: deterministic, ``n_envs`` worlds × ``n_steps``."""
-        env = self.make_env(n_envs, seed)
+        """The entry's metrics measured again, deterministic, ``n_envs`` worlds × ``n_steps``:
+        ``WalkingEvaluator``'s (R, length, speed, touchdowns per foot), and for a "tracking" entry
+        also ``TrackingEvaluator``'s velocity and height RMS (APEX's Table 2) on a second env."""
+        from mushroom_loco.evaluation.walking import WalkingEvaluator
+
+        metrics = WalkingEvaluator(self.make_env(n_envs, seed), n_steps)(self.agent)
         if self.entry.evaluator == "tracking":
             from mushroom_loco.evaluation.tracking import TrackingEvaluator
 
-            return TrackingEvaluator(env, n_steps)(self.agent)
-        from mushroom_loco.evaluation.walking import WalkingEvaluator
-
-        return WalkingEvaluator(env, n_steps)(self.agent)
+            tracking = TrackingEvaluator(self.make_env(n_envs, seed), n_steps)(self.agent)
+            metrics.update({key: tracking[key] for key in ("vel_rms", "height_rms")})
+        return metrics
 
 
 def _robot(entry: ZooEntry):

@@ -71,6 +71,15 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
         card["start_states"] = f"{name}_starts.npz"
         save_dataset(start_states(dataset), POLICY_DIR / card["start_states"])
         card["expert_gait"] = gait_statistics(dataset)
+    else:  # a reference-clip task (the Go2's): the clip's own gait
+        from mushroom_loco.environments import LocoEnv
+        from mushroom_loco.evaluation.walking import gait_statistics
+
+        hooks = LocoEnv.make(env_name, **card["env_options"]).core.hooks
+        from mushroom_loco.plotting.gait_pattern import reference_contacts
+
+        clip = next(h.clip for h in hooks if getattr(h, "clip", None) is not None)
+        card["expert_gait"] = gait_statistics(clip, reference_contacts(clip))
     metrics_rows = (run_dir / "metrics.csv").read_text().splitlines()
     header = metrics_rows[0].split(",")
     best_row = dict(zip(header, metrics_rows[best["epoch"]].split(",")))
@@ -86,7 +95,7 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
         tmp.write_text(json.dumps(card, indent=1))
     start = time.perf_counter()
     metrics = ZooPolicy(ZooEntry(**{k: v for k, v in card.items() if k in ZooEntry.__dataclass_fields__})).evaluate(
-        n_envs=n_eval_envs, n_steps=1000 if card["evaluator"] == "walking" else 500
+        n_envs=n_eval_envs, n_steps=1000
     )
     card["metrics"] = {k: round(float(v), 4) for k, v in metrics.items()}
     card["metrics_command"] = (
