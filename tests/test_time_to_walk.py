@@ -120,10 +120,14 @@ def test_wrong_sized_demonstrations_name_both_sizes():
         VAILfO(env.info, demos, obs_mask=mask)
 
 
-def test_touchdowns_count_rising_edges_per_second():
+def test_touchdowns_count_contacts_after_time_in_the_air_per_second():
     contacts = np.zeros((100, 2), dtype=bool)
     contacts[10:20, 0] = contacts[50:60, 0] = contacts[70:80, 0] = True  # 3 touchdowns in 1 s
-    np.testing.assert_allclose(touchdowns_per_second(contacts, 0.01), [3.0, 0.0])
+    contacts[:, 1] = True
+    contacts[30, 1] = contacts[60:62, 1] = False  # chatter: 1 and 2 steps (< 30 ms) off the ground
+    contacts[80:85, 1] = False  # a real step: 50 ms in the air
+    np.testing.assert_allclose(touchdowns_per_second(contacts, 0.01), [3.0, 1.0])
+    np.testing.assert_allclose(touchdowns_per_second(contacts, 0.01, min_air_time=0.01), [3.0, 3.0])
     with pytest.raises(ValueError, match="T >= 2"):
         touchdowns_per_second(np.zeros((1, 4)), 0.01)
 

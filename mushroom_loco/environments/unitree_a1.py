@@ -54,6 +54,10 @@ class UnitreeA1(LocoEnv):
         init_fraction (float, 0.45): fraction of each trajectory start states are drawn from;
         reward (dict, None): weights of environment reward terms (none by default);
         fall_limits (FallLimits, THESIS_FALL_LIMITS): when an episode ends in a fall;
+        reference (TrajectoryDataset, None): MPC demonstrations to track (APEX-style motion imitation,
+            ``a1_reference``): loopable gait cycles of each trajectory as reference clips, reference
+            state initialization from them, the phase observed, and the reward groups "imitation"
+            (joint angles, feet, orientation) and "task" (velocity); replaces ``dataset`` starts;
         foot_forces (bool, False): append the thesis code's 12 foot-force features to the policy
             observation (49-D; ``foot_forces.ContactForceWindow``); the 37-D thesis observation stays
             available as the group "disc" (what its discriminator and dataset rows see);
@@ -70,6 +74,7 @@ class UnitreeA1(LocoEnv):
         reward: dict[str, float] | None = None,
         fall_limits: FallLimits = THESIS_FALL_LIMITS,
         foot_forces: bool = False,
+        reference=None,
         **kwargs,
     ) -> None:
         robot = get_robot("a1")
@@ -86,6 +91,16 @@ class UnitreeA1(LocoEnv):
         else:
             initial_state = DefaultPose(robot.default_qpos, robot.nv, random_yaw=walk.random_yaw)
         self.task = task
+        self.reference = None
+        if reference is not None:
+            from mushroom_loco.environments.a1_reference import imitation_reward_groups, reference_hook
+
+            if reward is not None or "observation_parts" in kwargs:
+                raise ValueError("reference sets the rewards and the observation; pass neither reward nor observation_parts")
+            self.reference = reference_hook(reference)
+            kwargs["hooks"] = (*kwargs.get("hooks", ()), self.reference)
+            kwargs["observation_parts"] = DEFAULT_PARTS + ("phase",)
+            kwargs["reward_groups"] = imitation_reward_groups(self.reference)
         if foot_forces:
             if "observation_parts" in kwargs:
                 raise ValueError("pass either foot_forces=True or observation_parts, not both")
@@ -98,7 +113,7 @@ class UnitreeA1(LocoEnv):
             goal=DirectionSpeedGoal(walk.directions),
             fall_limits=fall_limits,
             initial_state=initial_state,
-            reward=Reward(reward),
+            reward=Reward(groups=kwargs.pop("reward_groups")) if reference is not None else Reward(reward),
             **kwargs,
         )
 

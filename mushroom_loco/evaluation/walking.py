@@ -16,13 +16,23 @@ import numpy as np
 from mushroom_loco.environments.vector import BatchedLocoEnv
 
 
-def touchdowns_per_second(contacts: np.ndarray, dt: float) -> np.ndarray:
-    """(n_feet,) rising edges of (T, n_feet) contact flags per second of the window."""
+MIN_AIR_TIME = 0.03  # s a foot must have been off the ground for its next contact to be a touchdown
+
+
+def touchdowns_per_second(contacts: np.ndarray, dt: float, min_air_time: float = MIN_AIR_TIME) -> np.ndarray:
+    """(n_feet,) touchdowns per second of (T, n_feet) contact flags: contacts that follow at least
+    ``min_air_time`` in the air (⌈min_air_time / dt⌉ steps), so contact chatter — a foot that
+    bounces off for one control step — is not counted as a step; a real double step is."""
     contacts = np.asarray(contacts, dtype=bool)
     if contacts.ndim != 2 or len(contacts) < 2:
         raise ValueError(f"expected (T >= 2, n_feet) contact flags, got shape {contacts.shape}")
-    rises = np.sum(contacts[1:] & ~contacts[:-1], axis=0)
-    return rises / (len(contacts) * dt)
+    min_steps = max(1, int(np.ceil(min_air_time / dt - 1e-9)))
+    air = np.zeros(contacts.shape[1], dtype=int)  # steps in the air so far
+    touchdowns = np.zeros(contacts.shape[1], dtype=int)
+    for row in contacts:
+        touchdowns += row & (air >= min_steps)
+        air = np.where(row, 0, air + 1)
+    return touchdowns / (len(contacts) * dt)
 
 
 def gait_statistics(dataset, contacts: np.ndarray | None = None) -> dict[str, object]:

@@ -34,6 +34,7 @@ from mushroom_loco.experiments.runner import ExperimentRunner, check_counts, wri
 
 # the state-only members of the GAIL family and AMP: their presets (adversarial.PRESETS)
 ALGORITHMS = {"GAILfO": False, "VAILfO": True, "AMP": False, "AMP_BCE": False}  # name -> variational
+TRACKING = "tracking"  # no discriminator: the env tracks the expert's gait cycles (a1_reference)
 BEST_METRICS = {"R": "max", "episode_length": "max"}
 RESUMABLE_KEYS = ("n_epochs", "checkpoint_every", "torch_threads", "results_dir", "physics_threads")
 
@@ -85,7 +86,9 @@ def experiment(
 
     Args:
         env_name: a registered A1 env, e.g. UnitreeA1.straight.torque or UnitreeA1.8dir.torque;
-        algorithm: GAILfO | VAILfO | AMP | AMP_BCE (the discriminator's preset; ``ALGORITHMS``);
+        algorithm: GAILfO | VAILfO | AMP | AMP_BCE (the discriminator's preset; ``ALGORITHMS``), or
+            tracking: no discriminator, APEX's motion imitation of the demonstrations' gait cycles
+            (``environments.a1_reference``: reward groups "imitation" and "task", one critic each);
         dataset_path: demonstrations (.npz); empty: generate them with the MPC expert (expert.npz);
         expert_backend: simulator of the MPC expert when generating: mujoco | pybullet;
         expert_samples: samples per generated trajectory, at 500 Hz;
@@ -119,8 +122,8 @@ def experiment(
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
     hyper, labels = HYPER_PARAMETERS.split(options)
-    if algorithm not in ALGORITHMS:
-        raise ValueError(f"unknown algorithm {algorithm!r}; expected one of {list(ALGORITHMS)}")
+    if algorithm not in ALGORITHMS and algorithm != TRACKING:
+        raise ValueError(f"unknown algorithm {algorithm!r}; expected one of {[*ALGORITHMS, TRACKING]}")
     if best_metric not in BEST_METRICS:
         raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
     if not np.isfinite(style_scale) or style_scale <= 0:
@@ -140,13 +143,19 @@ def experiment(
     if n_eval_steps < 2:
         raise ValueError(f"n_eval_steps must be >= 2, got {n_eval_steps}")
     ppo_config = HYPER_PARAMETERS.config("ppo_", hyper)
-    groups = ("style", "task") if task_reward > 0 else ("style",)
-    if task_reward > 0:
-        ppo_config = replace(ppo_config, reward_group_weights=(1.0, float(task_reward)))
-    disc_config = preset_with_changes(algorithm, HYPER_PARAMETERS.config("disc_", hyper))
+    tracking = algorithm == TRACKING
+    if tracking:
+        groups = ("imitation", "task")
+        if len(ppo_config.reward_group_weights) == 1:  # left at its default: APEX's two critics
+            ppo_config = replace(ppo_config, reward_group_weights=(0.5, 0.5))
+    else:
+        groups = ("style", "task") if task_reward > 0 else ("style",)
+        if task_reward > 0:
+            ppo_config = replace(ppo_config, reward_group_weights=(1.0, float(task_reward)))
+    disc_config = None if tracking else preset_with_changes(algorithm, HYPER_PARAMETERS.config("disc_", hyper))
     runner_files = ExperimentRunner(
         Path(results_dir) / str(seed),
-        {**arguments, **hyper, "labels": labels, "discriminator": disc_config.to_dict()},
+        {**arguments, **hyper, "labels": labels, **({"discriminator": disc_config.to_dict()} if disc_config else {})},
         n_epochs,
         checkpoint_every,
         best_metric,
@@ -161,10 +170,13 @@ def experiment(
             env_name, dataset_path, expert_backend, expert_samples, expert_noise_seeds, seed, runner_files.run_dir
         )
         write_json(runner_files.run_dir / "expert_gait.json", gait_statistics(dataset))
-        parts = tuple(p.strip() for p in disc_parts.split(",")) if disc_parts else DEFAULT_PARTS
-        env_kwargs = {"dataset": dataset, "observation_groups": {"disc": parts}}  # info["obs_disc"]
-        if task_reward > 0:
-            env_kwargs["reward"] = {"velocity_tracking_sharp": 1.0}
+        if tracking:
+            env_kwargs = {"reference": dataset}
+        else:
+            parts = tuple(p.strip() for p in disc_parts.split(",")) if disc_parts else DEFAULT_PARTS
+            env_kwargs = {"dataset": dataset, "observation_groups": {"disc": parts}}  # info["obs_disc"]
+            if task_reward > 0:
+                env_kwargs["reward"] = {"velocity_tracking_sharp": 1.0}
         env = BatchedLocoEnv(env_name, n_envs, seed=seed, n_threads=physics_threads, **env_kwargs)
         eval_env = BatchedLocoEnv(
             env_name, n_eval_envs, seed=seed + 100_000, n_threads=physics_threads, **env_kwargs
@@ -173,14 +185,18 @@ def experiment(
         agent = BatchedPPO(env.info, ppo_config, seed=seed)
         if bc_epochs > 0:
             warm_start(agent, env, dataset, bc_epochs, seed, runner_files.run_dir)
-        pairs = expert_pairs(env, dataset, group)
-        if absorbing:
-            pairs = with_indicator(pairs, 2)
-        component = AdversarialComponent(pairs.shape[1], disc_config, ExpertSamples(pairs), ALGORITHMS[algorithm])
-        if absorbing:
-            style = AbsorbingStyleReward(component, group, 2, ppo_config.gamma, "style", style_scale, seed=seed)
-        else:
-            style = StyleReward(component, group, 2, "style", style_scale, seed=seed)
+        style = None
+        if not tracking:
+            pairs = expert_pairs(env, dataset, group)
+            if absorbing:
+                pairs = with_indicator(pairs, 2)
+            component = AdversarialComponent(
+                pairs.shape[1], disc_config, ExpertSamples(pairs), ALGORITHMS[algorithm]
+            )
+            if absorbing:
+                style = AbsorbingStyleReward(component, group, 2, ppo_config.gamma, "style", style_scale, seed=seed)
+            else:
+                style = StyleReward(component, group, 2, "style", style_scale, seed=seed)
         runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=groups, style=style)
         trainer = OnPolicyTrainer(runner, WalkingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
     return runner_files.run(trainer, log=_log)
