@@ -9,7 +9,8 @@ Grids: ``control`` torque vs position (GAILfO, VAILfO; straight), ``state_only``
 GAILfO/VAILfO (torque; straight), ``tasks`` straight, 8 directions, 8 directions with random yaw
 (GAILfO, VAILfO; torque; I_c 1 for straight, 0.1 otherwise), ``amp`` AMP in both forms (least
 squares; MimicKit's BCE) beside GAILfO and VAILfO (straight, torque; the same (s, s') features and
-demonstrations, each with its preset discriminator). ``--quick`` shrinks the schedule
+demonstrations, each with its preset discriminator), ``faithful`` the thesis code's VAILfO
+configuration (``THESIS_CODE_VAILFO``: 49-D input with foot forces, shared standardizer, …). ``--quick`` shrinks the schedule
 (5 epochs × 20 k steps) for a smoke run; the default is the thesis's 300 epochs × 100 k steps.
 """
 
@@ -26,6 +27,7 @@ if not __package__:  # run as a file: make the repository's ``launchers`` packag
 from launchers.common import Study  # noqa: E402
 from launchers.common import build_launcher as build_study_launcher  # noqa: E402
 from launchers.common import main as study_main  # noqa: E402
+from mushroom_loco.experiments.imitation import THESIS_CODE_VAILFO  # noqa: E402
 from mushroom_loco.registry import Registry  # noqa: E402
 
 EXPERIMENT_MODULE = "mushroom_loco.experiments.imitation"
@@ -68,6 +70,12 @@ GRIDS.register(
         dict(algorithm__=a, env_name="UnitreeA1.straight.torque")
         for a in ("AMP", "AMP_BCE", "GAILfO", "VAILfO")
     ],
+)
+
+# the thesis code's own VAILfO configuration (issue 16): R >= 980 by ~5 M steps in its runs
+GRIDS.register(
+    "faithful",
+    [dict(config__="thesis_code", env_name="UnitreeA1.straight.torque", **THESIS_CODE_VAILFO)],
 )
 
 

@@ -4,8 +4,9 @@ reward, instead of TRPO on one world.
 
     python -m mushroom_loco.experiments.fast_imitation --env_name UnitreeA1.straight.torque --seed 0
 
-The discriminator sees K = 2 frames (s, s') of the env's observation group ``disc`` (the policy's
-terms by default); its positives are the same pairs of the demonstrations, by the env's own terms.
+The discriminator sees K frames (``disc_frames``; 2: (s, s')) of the env's observation group
+``disc`` (the thesis's 37-D terms by default); its positives are the same windows of the
+demonstrations, by the env's own terms.
 Every epoch trains ``n_iterations_per_epoch`` PPO iterations of ``n_envs`` × ``n_steps_per_env``
 samples, then ``WalkingEvaluator`` runs the deterministic policy for the thesis's 1000 steps from
 dataset starts: R, episode length, forward speed, touchdowns per foot, trunk height. Files as
@@ -34,11 +35,17 @@ from mushroom_loco.experiments.runner import ExperimentRunner, check_counts, wri
 
 # the state-only members of the GAIL family and AMP: their presets (adversarial.PRESETS)
 ALGORITHMS = {"GAILfO": False, "VAILfO": True, "AMP": False, "AMP_BCE": False}  # name -> variational
+AIR_TIME_THRESHOLD = 0.25  # s: the MPC expert's swings last 0.2 s (trot period 0.5 s, duty 0.6)
 TRACKING = "tracking"  # no discriminator: the env tracks the expert's gait cycles (a1_reference)
 BEST_METRICS = {"R": "max", "episode_length": "max"}
 RESUMABLE_KEYS = ("n_epochs", "checkpoint_every", "torch_threads", "results_dir", "physics_threads")
 
-# Our fast defaults (docs/results/time_to_walk has the one-change-at-a-time table behind them).
+# Our fast configuration (docs/results/time_to_walk: the one-change-at-a-time table behind it):
+# AMP's discriminator as the style reward beside a velocity task reward, each with its own
+# critic, under PD position control; the experiment's defaults are the pure-imitation start.
+FAST = dict(env_name="UnitreeA1.straight.pd_actuator", algorithm="AMP", task_reward=1.0)
+
+# The PPO defaults of every run of this experiment.
 HYPER_PARAMETERS = HyperParameters(
     {
         "ppo_": PPOConfig(
@@ -64,8 +71,10 @@ def experiment(
     expert_samples: int = 10_000,
     expert_noise_seeds: int = 3,
     disc_parts: str = "",
+    disc_frames: int = 2,
     style_scale: float = 1.0,
     task_reward: float = 0.0,
+    air_time_reward: float = 0.0,
     absorbing: bool = False,
     bc_epochs: int = 0,
     n_epochs: int = 20,
@@ -95,11 +104,15 @@ def experiment(
         expert_noise_seeds: generated trajectories per direction (seed 0 without noise);
         disc_parts: comma-separated observation terms the discriminator sees (empty: the thesis's
             37-D observation ``DEFAULT_PARTS``, without foot forces, as the thesis's code);
+        disc_frames: K consecutive frames per discriminator sample (2: (s, s'); more let it see the
+            gait's rhythm: 10 frames span 0.1 s, half the expert's swing);
         style_scale: factor on the discriminator's reward;
         task_reward: 0 (default): pure imitation, the discriminator's reward is the only one; > 0: a
             velocity-tracking reward exp(−‖v* − v‖²/0.25) as a second reward group "task" with its own
             critic, weighted ``task_reward`` against the style group's 1 (AMP's setting, not the
             thesis's: it rewards the very quantity R measures);
+        air_time_reward: with task_reward > 0, the weight of legged_gym's feet air time term in the task
+            group (Σ_feet (t_air − 0.25 s) at each touchdown): longer swings, the expert's cadence;
         absorbing: the absorbing-state treatment of falls (Kostrikov et al. 2019,
             ``adversarial.absorbing``): the discriminator scores the state after a fall, whose
             value the falling step receives; pair it with a reward that can be negative (disc_reward=logit);
@@ -128,8 +141,12 @@ def experiment(
         raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
     if not np.isfinite(style_scale) or style_scale <= 0:
         raise ValueError(f"style_scale must be a finite number > 0, got {style_scale}")
+    if not isinstance(disc_frames, int) or disc_frames < 2:
+        raise ValueError(f"disc_frames must be an integer >= 2 (a transition), got {disc_frames!r}")
     if not isinstance(bc_epochs, int) or bc_epochs < 0:
         raise ValueError(f"bc_epochs must be an integer >= 0, got {bc_epochs!r}")
+    if not np.isfinite(air_time_reward) or air_time_reward < 0 or (air_time_reward > 0 and task_reward == 0):
+        raise ValueError(f"air_time_reward must be >= 0 and needs task_reward > 0, got {air_time_reward}")
     if not np.isfinite(task_reward) or task_reward < 0:
         raise ValueError(f"task_reward must be a finite number >= 0, got {task_reward}")
     check_counts(
@@ -177,6 +194,8 @@ def experiment(
             env_kwargs = {"dataset": dataset, "observation_groups": {"disc": parts}}  # info["obs_disc"]
             if task_reward > 0:
                 env_kwargs["reward"] = {"velocity_tracking_sharp": 1.0}
+                if air_time_reward > 0:
+                    env_kwargs["reward"]["feet_air_time"] = (float(air_time_reward), {"threshold": AIR_TIME_THRESHOLD})
         env = BatchedLocoEnv(env_name, n_envs, seed=seed, n_threads=physics_threads, **env_kwargs)
         eval_env = BatchedLocoEnv(
             env_name, n_eval_envs, seed=seed + 100_000, n_threads=physics_threads, **env_kwargs
@@ -187,24 +206,27 @@ def experiment(
             warm_start(agent, env, dataset, bc_epochs, seed, runner_files.run_dir)
         style = None
         if not tracking:
-            pairs = expert_pairs(env, dataset, group)
+            pairs = expert_windows(env, dataset, group, disc_frames)
             if absorbing:
-                pairs = with_indicator(pairs, 2)
+                pairs = with_indicator(pairs, disc_frames)
             component = AdversarialComponent(
                 pairs.shape[1], disc_config, ExpertSamples(pairs), ALGORITHMS[algorithm]
             )
             if absorbing:
-                style = AbsorbingStyleReward(component, group, 2, ppo_config.gamma, "style", style_scale, seed=seed)
+                style = AbsorbingStyleReward(
+                    component, group, disc_frames, ppo_config.gamma, "style", style_scale, seed=seed
+                )
             else:
-                style = StyleReward(component, group, 2, "style", style_scale, seed=seed)
+                style = StyleReward(component, group, disc_frames, "style", style_scale, seed=seed)
         runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=groups, style=style)
         trainer = OnPolicyTrainer(runner, WalkingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
     return runner_files.run(trainer, log=_log)
 
 
-def expert_pairs(env: BatchedLocoEnv, dataset, group: str) -> np.ndarray:
-    """(s, s') rows of ``group``: the dataset's consecutive rows within each trajectory, the
-    discriminator's positives (the dataset is at the env's control rate, or an error says so)."""
+def expert_windows(env: BatchedLocoEnv, dataset, group: str, n_frames: int = 2) -> np.ndarray:
+    """Windows of ``n_frames`` consecutive rows of ``group`` within each trajectory, oldest first
+    ((s, s') for 2): the discriminator's positives (the dataset is at the env's control rate, or
+    an error says so)."""
     if abs(dataset.dt - env.core.dt) > 1e-9:
         raise ValueError(
             f"the demonstrations are at dt = {dataset.dt} s, the env steps {env.core.dt} s; resample them"
@@ -216,10 +238,13 @@ def expert_pairs(env: BatchedLocoEnv, dataset, group: str) -> np.ndarray:
         group=group,
         **({"contacts": dataset.contacts} if dataset.contacts is not None else {}),
     )
-    pairs = np.concatenate(
-        [np.concatenate([rows[s.start : s.stop - 1], rows[s.start + 1 : s.stop]], axis=1) for s in dataset.trajectory_slices()]
-    )
-    return pairs
+    windows = []
+    for part in dataset.trajectory_slices():
+        n = part.stop - part.start - n_frames + 1
+        if n < 1:
+            raise ValueError(f"a trajectory of {part.stop - part.start} rows is shorter than {n_frames} frames")
+        windows.append(np.concatenate([rows[part.start + k : part.start + k + n] for k in range(n_frames)], axis=1))
+    return np.concatenate(windows)
 
 
 def warm_start(agent: BatchedPPO, env: BatchedLocoEnv, dataset, epochs: int, seed: int, run_dir: Path) -> None:

@@ -35,8 +35,6 @@ def start_states(dataset, fraction: float = START_FRACTION):
         if getattr(dataset, name, None) is not None
     }
     return TrajectoryDataset(
-        robot=dataset.robot,
-        dt=dataset.dt,
         split_points=np.r_[0, lengths, len(rows)],
         action_mode=dataset.action_mode,
         metadata={**dataset.metadata, "zoo_start_fraction": fraction},
