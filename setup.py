@@ -29,6 +29,10 @@ setup(
             "robots/*/reference/*.npz",
             "robots/*/reference/README.md",
             "robots/*/reference/LICENSE",
+            # the model zoo: deployment weights, cards and start states (mushroom_loco.zoo)
+            "zoo/policies/*.pt",
+            "zoo/policies/*.json",
+            "zoo/policies/*.npz",
         ]
     },
     include_package_data=True,

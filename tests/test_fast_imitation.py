@@ -37,7 +37,13 @@ TINY = dict(
     [
         dict(env_name="UnitreeA1.straight.torque", algorithm="GAILfO"),
         dict(FAST, air_time_reward=0.5),
-        dict(env_name="UnitreeA1.straight.torque", algorithm="VAILfO", absorbing=True, disc_reward="logit", bc_epochs=1),
+        dict(
+            env_name="UnitreeA1.straight.torque",
+            algorithm="VAILfO",
+            absorbing=True,
+            disc_reward="logit",
+            bc_epochs=1,
+        ),
     ],
     ids=["gailfo", "fast", "vailfo_absorbing_bc"],
 )
@@ -105,7 +111,9 @@ def test_behaviour_cloning_fits_the_actions_and_checks_shapes():
     assert errors["bc_mse_after"] < 0.3 * errors["bc_mse_before"]
     with torch.no_grad():
         mean = agent.model.actor(agent.model.obs_normalizer(torch.as_tensor(obs, dtype=torch.float32)))
-    assert float(((mean.numpy() - dataset.actions) ** 2).mean()) == pytest.approx(errors["bc_mse_after"], rel=1e-4)
+    assert float(((mean.numpy() - dataset.actions) ** 2).mean()) == pytest.approx(
+        errors["bc_mse_after"], rel=1e-4
+    )
     with pytest.raises(ValueError, match=r"\(N, 12\)"):
         clone_behaviour(agent, obs, dataset.actions[:, :6], epochs=1)
     bad = obs.copy()
@@ -131,7 +139,8 @@ def test_fast_configuration_reaches_r_900_on_the_straight_task_within_600k_steps
     from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate
 
     dataset, _ = generate(
-        GenerationConfig(directions=(0.0,), n_noise_seeds=3, samples_per_trajectory=10_000, seed=0), quiet=True
+        GenerationConfig(directions=(0.0,), n_noise_seeds=3, samples_per_trajectory=10_000, seed=0),
+        quiet=True,
     )
     path = save_dataset(dataset, tmp_path / "expert.npz")
     # 30 epochs × 10 iterations × 64 worlds × 32 steps = 614 400 steps; seed 0 reached R 952 at 348 k

@@ -1,8 +1,6 @@
 """Issue 16's pieces: the thesis's foot-force observation, the shared policy/critic standardizer,
 the walking metrics, the fast batched experiment, and curves that stay inside a metric's range."""
 
-import json
-
 import mujoco
 import numpy as np
 import pytest
@@ -140,7 +138,12 @@ def test_curves_show_two_seeds_themselves_and_clip_bands_to_the_metric_range():
 
     assert metric_range("R_deterministic") == (0.0, 1000.0) and metric_range("policy_loss") is None
     x = np.arange(1, 6.0)
-    two = {"a": [{"epoch": x, "R": np.array([0, 1, 5, 900, 990.0])}, {"epoch": x, "R": np.array([0, 700, 2, 1, 995.0])}]}
+    two = {
+        "a": [
+            {"epoch": x, "R": np.array([0, 1, 5, 900, 990.0])},
+            {"epoch": x, "R": np.array([0, 700, 2, 1, 995.0])},
+        ]
+    }
     fig, ax = plt.subplots()
     _draw(ax, two, "R", "epoch")
     assert not ax.collections  # no band for two seeds

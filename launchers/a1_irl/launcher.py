@@ -10,8 +10,9 @@ GAILfO/VAILfO (torque; straight), ``tasks`` straight, 8 directions, 8 directions
 (GAILfO, VAILfO; torque; I_c 1 for straight, 0.1 otherwise), ``amp`` AMP in both forms (least
 squares; MimicKit's BCE) beside GAILfO and VAILfO (straight, torque; the same (s, s') features and
 demonstrations, each with its preset discriminator), ``faithful`` the thesis code's VAILfO
-configuration (``THESIS_CODE_VAILFO``: 49-D input with foot forces, shared standardizer, …). ``--quick`` shrinks the schedule
-(5 epochs × 20 k steps) for a smoke run; the default is the thesis's 300 epochs × 100 k steps.
+configuration (``THESIS_CODE_VAILFO``: 49-D input with foot forces, shared standardizer, …).
+``--quick`` shrinks the schedule (5 epochs × 20 k steps) for a smoke run; the default is the
+thesis's 300 epochs × 100 k steps.
 """
 
 from __future__ import annotations

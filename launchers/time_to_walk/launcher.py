@@ -29,17 +29,38 @@ from mushroom_loco.registry import Registry  # noqa: E402
 
 EXPERIMENT_MODULE = "mushroom_loco.experiments.fast_imitation"
 FULL = dict(n_epochs=50, n_iterations_per_epoch=10, n_envs=64, n_steps_per_env=32, expert_samples=10_000)
-QUICK = dict(n_epochs=2, n_iterations_per_epoch=2, n_envs=8, n_steps_per_env=16, n_eval_envs=2, n_eval_steps=50, expert_samples=2_000)
+QUICK = dict(
+    n_epochs=2,
+    n_iterations_per_epoch=2,
+    n_envs=8,
+    n_steps_per_env=16,
+    n_eval_envs=2,
+    n_eval_steps=50,
+    expert_samples=2_000,
+)
 
-STRONG_DISC = dict(disc_lr=3e-4, disc_fit_every=1, disc_n_epochs=4, disc_grad_penalty=1.0, disc_grad_penalty_on="both")
+STRONG_DISC = dict(
+    disc_lr=3e-4, disc_fit_every=1, disc_n_epochs=4, disc_grad_penalty=1.0, disc_grad_penalty_on="both"
+)
 GRIDS: Registry[list[dict]] = Registry("grid")
 GRIDS.register("fast", [dict(config__="fast", **FAST)])
 GRIDS.register(
     "ablation",
     [
         dict(config__="gailfo_torque", env_name="UnitreeA1.straight.torque", algorithm="GAILfO"),
-        dict(config__="gailfo_strong_disc", env_name="UnitreeA1.straight.torque", algorithm="GAILfO", **STRONG_DISC),
-        dict(config__="gailfo_strong_disc_std02", env_name="UnitreeA1.straight.torque", algorithm="GAILfO", ppo_init_std=0.2, **STRONG_DISC),
+        dict(
+            config__="gailfo_strong_disc",
+            env_name="UnitreeA1.straight.torque",
+            algorithm="GAILfO",
+            **STRONG_DISC,
+        ),
+        dict(
+            config__="gailfo_strong_disc_std02",
+            env_name="UnitreeA1.straight.torque",
+            algorithm="GAILfO",
+            ppo_init_std=0.2,
+            **STRONG_DISC,
+        ),
         dict(
             config__="dac_logit",
             env_name="UnitreeA1.straight.torque",
@@ -51,8 +72,15 @@ GRIDS.register(
         ),
         dict(config__="amp_torque", env_name="UnitreeA1.straight.torque", algorithm="AMP"),
         dict(config__="amp_pd", env_name="UnitreeA1.straight.pd_actuator", algorithm="AMP"),
-        dict(config__="gailfo_pd_task", env_name="UnitreeA1.straight.pd_actuator", algorithm="GAILfO", task_reward=1.0),
-        dict(config__="amp_torque_task", env_name="UnitreeA1.straight.torque", algorithm="AMP", task_reward=1.0),
+        dict(
+            config__="gailfo_pd_task",
+            env_name="UnitreeA1.straight.pd_actuator",
+            algorithm="GAILfO",
+            task_reward=1.0,
+        ),
+        dict(
+            config__="amp_torque_task", env_name="UnitreeA1.straight.torque", algorithm="AMP", task_reward=1.0
+        ),
         dict(config__="fast", **FAST),
     ],
 )

@@ -12,7 +12,13 @@ import torch
 
 
 def clone_behaviour(
-    agent, observations: np.ndarray, actions: np.ndarray, epochs: int, lr: float = 1e-3, batch_size: int = 256, seed: int = 0
+    agent,
+    observations: np.ndarray,
+    actions: np.ndarray,
+    epochs: int,
+    lr: float = 1e-3,
+    batch_size: int = 256,
+    seed: int = 0,
 ) -> dict[str, float]:
     """Fit ``agent``'s actor mean to (observations, actions) for ``epochs`` passes; returns the
     mean squared error before and after."""
@@ -26,7 +32,9 @@ def clone_behaviour(
     if not (torch.isfinite(obs).all() and torch.isfinite(target).all()):
         raise ValueError("behaviour cloning data contain NaN or inf")
     model = agent.model
-    model.update_normalizers(obs, obs if agent.critic_obs_dim == agent.obs_dim else torch.zeros(0, agent.critic_obs_dim))
+    model.update_normalizers(
+        obs, obs if agent.critic_obs_dim == agent.obs_dim else torch.zeros(0, agent.critic_obs_dim)
+    )
     optimizer = torch.optim.Adam(model.actor.parameters(), lr=lr)
     generator = torch.Generator().manual_seed(seed)
 

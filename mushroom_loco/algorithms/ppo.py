@@ -368,9 +368,7 @@ class BatchedPPO(Agent):
                     "config": self.config.to_dict(),
                     "critic_obs_dim": self.critic_obs_dim,
                     "seed": self.seed,
-                    "policy": {
-                        k: v for k, v in self.model.state_dict().items() if k.startswith(POLICY_KEYS)
-                    },
+                    "policy": {k: v for k, v in self.model.state_dict().items() if k.startswith(POLICY_KEYS)},
                 },
             )
         return save_checkpoint(

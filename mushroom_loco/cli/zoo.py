@@ -11,7 +11,9 @@ from mushroom_loco.cli.common import CommandError, HelpFormatter
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__.replace("``", ""), formatter_class=HelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog=prog, description=__doc__.replace("``", ""), formatter_class=HelpFormatter
+    )
     parser.add_argument("name", nargs="?", help="a zoo policy (default: list them all)")
     parser.add_argument("--evaluate", action="store_true", help="measure the policy's metrics again (slow)")
     parser.add_argument("--envs", type=int, default=8, help="worlds of --evaluate")
@@ -31,7 +33,11 @@ def main(argv: list[str], prog: str) -> int:
         entry = ZOO.get(args.name)
     except ZooError as err:
         raise CommandError(str(err)) from None
-    print(json.dumps({"env_name": entry.env_name, "description": entry.description, "metrics": entry.metrics}, indent=1))
+    print(
+        json.dumps(
+            {"env_name": entry.env_name, "description": entry.description, "metrics": entry.metrics}, indent=1
+        )
+    )
     if args.evaluate:
         print(json.dumps(load_policy(args.name).evaluate(n_envs=args.envs), indent=1))
     return 0

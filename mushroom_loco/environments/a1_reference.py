@@ -18,7 +18,11 @@ from mushroom_loco.datasets import TrajectoryDataset
 from mushroom_loco.environments.multi_gait import MultiGaitReference
 from mushroom_loco.environments.reference import ReferenceMotion
 
-IMITATION_WEIGHTS = {"imitation_joint_angles": 1.0, "imitation_foot_positions": 1.0, "imitation_orientation": 0.5}
+IMITATION_WEIGHTS = {
+    "imitation_joint_angles": 1.0,
+    "imitation_foot_positions": 1.0,
+    "imitation_orientation": 0.5,
+}
 TASK_WEIGHTS = {"lin_vel_tracking": 1.0}
 
 
@@ -54,7 +58,10 @@ def walking_cycles(
             TrajectoryDataset(
                 split_points=np.array([0, frames]),
                 action_mode=dataset.action_mode,
-                metadata={**dataset.metadata, "reference_cycles": {"start": start, "n": n_cycles, "period": period}},
+                metadata={
+                    **dataset.metadata,
+                    "reference_cycles": {"start": start, "n": n_cycles, "period": period},
+                },
                 **arrays,
             )
         )

@@ -41,7 +41,9 @@ class ContactForceWindow(Hook):
         floor_geom (str, "floor"): the geom the feet's contacts are taken with.
     """
 
-    def __init__(self, window: int = 10, scale: float = THESIS_FORCE_SCALE, floor_geom: str = "floor") -> None:
+    def __init__(
+        self, window: int = 10, scale: float = THESIS_FORCE_SCALE, floor_geom: str = "floor"
+    ) -> None:
         if window < 1:
             raise ValueError(f"ContactForceWindow needs window >= 1, got {window}")
         if not np.isfinite(scale) or scale <= 0:
@@ -77,7 +79,9 @@ class ContactForceWindow(Hook):
 
     def _push(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
         for i in np.asarray(ids).ravel():
-            self.history[i, self._next[i]] = self.scale * self.first_contact_forces(worlds.model, worlds.datas[i])
+            self.history[i, self._next[i]] = self.scale * self.first_contact_forces(
+                worlds.model, worlds.datas[i]
+            )
             self._next[i] = (self._next[i] + 1) % self.window
             self.count[i] = min(self.count[i] + 1, self.window)
 

@@ -96,7 +96,10 @@ class UnitreeA1(LocoEnv):
             from mushroom_loco.environments.a1_reference import imitation_reward_groups, reference_hook
 
             if reward is not None or "observation_parts" in kwargs:
-                raise ValueError("reference sets the rewards and the observation; pass neither reward nor observation_parts")
+                raise ValueError(
+                    "reference sets the rewards and the observation; "
+                    "pass neither reward nor observation_parts"
+                )
             self.reference = reference_hook(reference)
             kwargs["hooks"] = (*kwargs.get("hooks", ()), self.reference)
             kwargs["observation_parts"] = DEFAULT_PARTS + ("phase",)

@@ -15,7 +15,6 @@ import numpy as np
 
 from mushroom_loco.environments.vector import BatchedLocoEnv
 
-
 MIN_AIR_TIME = 0.03  # s a foot must have been off the ground for its next contact to be a touchdown
 
 
@@ -127,6 +126,9 @@ class WalkingEvaluator:
             "touchdowns_per_s": float(rates.mean()),
         }
         metrics.update(
-            {f"touchdowns_per_s_{foot.split('_')[0]}": float(r) for foot, r in zip(core.robot.feet, rates.mean(0))}
+            {
+                f"touchdowns_per_s_{foot.split('_')[0]}": float(r)
+                for foot, r in zip(core.robot.feet, rates.mean(0))
+            }
         )
         return metrics

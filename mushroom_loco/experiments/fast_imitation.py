@@ -18,8 +18,12 @@ from pathlib import Path
 
 import numpy as np
 
-from mushroom_loco.algorithms.adversarial import AdversarialComponent, DiscriminatorConfig, ExpertSamples
-from mushroom_loco.algorithms.adversarial import preset_with_changes
+from mushroom_loco.algorithms.adversarial import (
+    AdversarialComponent,
+    DiscriminatorConfig,
+    ExpertSamples,
+    preset_with_changes,
+)
 from mushroom_loco.algorithms.adversarial.absorbing import AbsorbingStyleReward, with_indicator
 from mushroom_loco.algorithms.adversarial.batched import StyleReward
 from mushroom_loco.algorithms.behavior_cloning import clone_behaviour
@@ -169,10 +173,17 @@ def experiment(
         groups = ("style", "task") if task_reward > 0 else ("style",)
         if task_reward > 0:
             ppo_config = replace(ppo_config, reward_group_weights=(1.0, float(task_reward)))
-    disc_config = None if tracking else preset_with_changes(algorithm, HYPER_PARAMETERS.config("disc_", hyper))
+    disc_config = (
+        None if tracking else preset_with_changes(algorithm, HYPER_PARAMETERS.config("disc_", hyper))
+    )
     runner_files = ExperimentRunner(
         Path(results_dir) / str(seed),
-        {**arguments, **hyper, "labels": labels, **({"discriminator": disc_config.to_dict()} if disc_config else {})},
+        {
+            **arguments,
+            **hyper,
+            "labels": labels,
+            **({"discriminator": disc_config.to_dict()} if disc_config else {}),
+        },
         n_epochs,
         checkpoint_every,
         best_metric,
@@ -184,7 +195,13 @@ def experiment(
     trainer = runner_files.begin(seed, torch_threads)
     if trainer is None:
         dataset = demonstrations_for(
-            env_name, dataset_path, expert_backend, expert_samples, expert_noise_seeds, seed, runner_files.run_dir
+            env_name,
+            dataset_path,
+            expert_backend,
+            expert_samples,
+            expert_noise_seeds,
+            seed,
+            runner_files.run_dir,
         )
         write_json(runner_files.run_dir / "expert_gait.json", gait_statistics(dataset))
         if tracking:
@@ -195,7 +212,10 @@ def experiment(
             if task_reward > 0:
                 env_kwargs["reward"] = {"velocity_tracking_sharp": 1.0}
                 if air_time_reward > 0:
-                    env_kwargs["reward"]["feet_air_time"] = (float(air_time_reward), {"threshold": AIR_TIME_THRESHOLD})
+                    env_kwargs["reward"]["feet_air_time"] = (
+                        float(air_time_reward),
+                        {"threshold": AIR_TIME_THRESHOLD},
+                    )
         env = BatchedLocoEnv(env_name, n_envs, seed=seed, n_threads=physics_threads, **env_kwargs)
         eval_env = BatchedLocoEnv(
             env_name, n_eval_envs, seed=seed + 100_000, n_threads=physics_threads, **env_kwargs
@@ -242,12 +262,18 @@ def expert_windows(env: BatchedLocoEnv, dataset, group: str, n_frames: int = 2) 
     for part in dataset.trajectory_slices():
         n = part.stop - part.start - n_frames + 1
         if n < 1:
-            raise ValueError(f"a trajectory of {part.stop - part.start} rows is shorter than {n_frames} frames")
-        windows.append(np.concatenate([rows[part.start + k : part.start + k + n] for k in range(n_frames)], axis=1))
+            raise ValueError(
+                f"a trajectory of {part.stop - part.start} rows is shorter than {n_frames} frames"
+            )
+        windows.append(
+            np.concatenate([rows[part.start + k : part.start + k + n] for k in range(n_frames)], axis=1)
+        )
     return np.concatenate(windows)
 
 
-def warm_start(agent: BatchedPPO, env: BatchedLocoEnv, dataset, epochs: int, seed: int, run_dir: Path) -> None:
+def warm_start(
+    agent: BatchedPPO, env: BatchedLocoEnv, dataset, epochs: int, seed: int, run_dir: Path
+) -> None:
     """Behaviour cloning of the demonstrations' (observation, action) rows; its errors in bc.json."""
     if dataset.actions is None:
         raise ValueError("bc_epochs needs demonstrations with actions; these have none")

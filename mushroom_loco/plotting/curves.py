@@ -18,7 +18,7 @@ from mushroom_loco.plotting.results import Results, ResultsError, as_results, gr
 from mushroom_loco.utils.files import atomic_path
 
 MIN_SEEDS_FOR_BAND = 3
-# the ranges metrics cannot leave, by column-name prefix (the thesis's R is a sum of at most 1000 terms in [0, 1])
+# the ranges metrics cannot leave, by column-name prefix (the thesis's R: at most 1000 terms in [0, 1])
 METRIC_RANGES = {
     "R": (0.0, 1000.0),
     "length": (0.0, np.inf),

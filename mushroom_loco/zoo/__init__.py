@@ -85,7 +85,9 @@ class ZooPolicy:
     def make_env(self, n_envs: int = 1, seed: int = 0, n_threads: int = 1):
         from mushroom_loco.environments.vector import BatchedLocoEnv
 
-        return BatchedLocoEnv(self.entry.env_name, n_envs, seed=seed, n_threads=n_threads, **self.env_options())
+        return BatchedLocoEnv(
+            self.entry.env_name, n_envs, seed=seed, n_threads=n_threads, **self.env_options()
+        )
 
     def evaluate(self, n_envs: int = 8, n_steps: int = 1000, seed: int = 0) -> dict[str, float]:
         """The entry's metrics measured again, deterministic, ``n_envs`` worlds × ``n_steps``:
@@ -105,7 +107,9 @@ class ZooPolicy:
 def _robot(entry: ZooEntry):
     from mushroom_loco.robots import get_robot
 
-    return get_robot({"UnitreeA1": "a1", "UnitreeGo2": "go2", "UnitreeG1": "g1"}[entry.env_name.split(".")[0]])
+    return get_robot(
+        {"UnitreeA1": "a1", "UnitreeGo2": "go2", "UnitreeG1": "g1"}[entry.env_name.split(".")[0]]
+    )
 
 
 def load_policy(name: str) -> ZooPolicy:

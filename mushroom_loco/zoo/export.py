@@ -26,7 +26,10 @@ def start_states(dataset, fraction: float = START_FRACTION):
     """The first ``fraction`` of each trajectory: all a dataset-start env ever draws from."""
     from mushroom_loco.datasets import TrajectoryDataset
 
-    keep = [np.arange(s.start, s.start + max(2, int(fraction * (s.stop - s.start)))) for s in dataset.trajectory_slices()]
+    keep = [
+        np.arange(s.start, s.start + max(2, int(fraction * (s.stop - s.start))))
+        for s in dataset.trajectory_slices()
+    ]
     rows = np.concatenate(keep)
     lengths = np.cumsum([len(k) for k in keep])[:-1]
     arrays = {
@@ -92,9 +95,9 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
     with atomic_path(POLICY_DIR / f"{name}.json") as tmp:  # a card without metrics, to evaluate from
         tmp.write_text(json.dumps(card, indent=1))
     start = time.perf_counter()
-    metrics = ZooPolicy(ZooEntry(**{k: v for k, v in card.items() if k in ZooEntry.__dataclass_fields__})).evaluate(
-        n_envs=n_eval_envs, n_steps=1000
-    )
+    metrics = ZooPolicy(
+        ZooEntry(**{k: v for k, v in card.items() if k in ZooEntry.__dataclass_fields__})
+    ).evaluate(n_envs=n_eval_envs, n_steps=1000)
     card["metrics"] = {k: round(float(v), 4) for k, v in metrics.items()}
     card["metrics_command"] = (
         f"mushroom_loco.zoo.load_policy({name!r}).evaluate(n_envs={n_eval_envs}) "
@@ -106,7 +109,9 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("run_dir", type=Path)
     parser.add_argument("--name", required=True)
     parser.add_argument("--description", default="")

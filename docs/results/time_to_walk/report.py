@@ -25,7 +25,10 @@ THRESHOLDS = (900.0, 980.0)
 
 def read_rows(path: Path) -> list[dict[str, float]]:
     with path.open() as f:
-        return [{k: float(v) if v not in ("", "nan") else float("nan") for k, v in row.items()} for row in csv.DictReader(f)]
+        return [
+            {k: float(v) if v not in ("", "nan") else float("nan") for k, v in row.items()}
+            for row in csv.DictReader(f)
+        ]
 
 
 def r_column(rows: list[dict]) -> str:
@@ -37,7 +40,12 @@ def run_summary(rows: list[dict], column: str) -> dict[str, float]:
     steps = np.array([row["env_steps"] for row in rows])
     wall = np.array([row["wall_time"] for row in rows]) / 60.0
     best = int(np.nanargmax(r))
-    out = {"best_R": float(r[best]), "best_steps": float(steps[best]), "epochs": len(rows), "steps": float(steps[-1])}
+    out = {
+        "best_R": float(r[best]),
+        "best_steps": float(steps[best]),
+        "epochs": len(rows),
+        "steps": float(steps[-1]),
+    }
     for threshold in THRESHOLDS:
         hit = np.flatnonzero(r >= threshold)
         out[f"steps_to_{threshold:.0f}"] = float(steps[hit[0]]) if len(hit) else float("nan")
@@ -64,8 +72,8 @@ def mean_ci(values: list[float]) -> str:
 
 def table(configs: dict[str, Path]) -> tuple[str, list[dict]]:
     lines = [
-        "| configuration | seeds | steps run | best R | steps to R≥900 | min to R≥900 | steps to R≥980 | min to R≥980 "
-        "| speed at best (m/s) | touchdowns/s/foot at best |",
+        "| configuration | seeds | steps run | best R | steps to R≥900 | min to R≥900 | steps to R≥980 "
+        "| min to R≥980 | speed at best (m/s) | touchdowns/s/foot at best |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     records = []
@@ -79,18 +87,31 @@ def table(configs: dict[str, Path]) -> tuple[str, list[dict]]:
         if not summaries:
             continue
 
-        def cell(key: str, scale: float = 1.0, unit: str = "") -> str:
-            if not any(key in s for s in summaries):
-                return "–"  # not measured by this experiment
-            text = mean_ci([s.get(key, float("nan")) / scale for s in summaries])
-            return text if text == "not reached" or not unit else text.replace(" (", f" {unit} (", 1) if "(" in text else f"{text} {unit}"
-
-        lines.append(
-            f"| {label} | {len(summaries)} | {cell('steps', 1e6, 'M')} | {cell('best_R')} | {cell('steps_to_900', 1e6, 'M')} "
-            f"| {cell('minutes_to_900')} | {cell('steps_to_980', 1e6, 'M')} | {cell('minutes_to_980')} "
-            f"| {cell('forward_speed')} | {cell('touchdowns_per_s')} |"
-        )
+        lines.append(_row(label, summaries))
     return "\n".join(lines) + "\n", records
+
+
+def _cell(summaries: list[dict], key: str, scale: float = 1.0, unit: str = "") -> str:
+    if not any(key in s for s in summaries):
+        return "–"  # not measured by this experiment
+    text = mean_ci([s.get(key, float("nan")) / scale for s in summaries])
+    if text == "not reached" or not unit:
+        return text
+    return text.replace(" (", f" {unit} (", 1) if "(" in text else f"{text} {unit}"
+
+
+def _row(label: str, summaries: list[dict]) -> str:
+    cells = [
+        _cell(summaries, "steps", 1e6, "M"),
+        _cell(summaries, "best_R"),
+        _cell(summaries, "steps_to_900", 1e6, "M"),
+        _cell(summaries, "minutes_to_900"),
+        _cell(summaries, "steps_to_980", 1e6, "M"),
+        _cell(summaries, "minutes_to_980"),
+        _cell(summaries, "forward_speed"),
+        _cell(summaries, "touchdowns_per_s"),
+    ]
+    return f"| {label} | {len(summaries)} | " + " | ".join(cells) + " |"
 
 
 def curves(configs: dict[str, Path], path: Path) -> Path:
@@ -108,7 +129,9 @@ def curves(configs: dict[str, Path], path: Path) -> Path:
                 continue
             column = r_column(rows)
             x = [row["env_steps"] / 1e6 for row in rows]
-            (line,) = ax.plot(x, [row[column] for row in rows], color=color, lw=1, label=label if k == 0 else None)
+            (line,) = ax.plot(
+                x, [row[column] for row in rows], color=color, lw=1, label=label if k == 0 else None
+            )
             color = line.get_color()
     ax.axhline(771, color="gray", ls=":", lw=1, label="stays put (771)")
     ax.axhline(980, color="black", ls="--", lw=0.8, label="R = 980")
@@ -125,7 +148,9 @@ def curves(configs: dict[str, Path], path: Path) -> Path:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("configs", nargs="+", help="LABEL=FOLDER")
     parser.add_argument("--out", type=Path, default=Path("docs/results/time_to_walk"))
     parser.add_argument("--name", default="table")
