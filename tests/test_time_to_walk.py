@@ -26,7 +26,7 @@ def test_foot_force_observation_is_the_thesis_49_with_the_weight_on_the_feet():
     env = LocoEnv.make(ENV, foot_forces=True, seed=0)
     obs = env.reset()
     assert obs.shape == (49,) and env.core.observations["disc"].dim == 37
-    for _ in range(100):  # settle on the default pose under zero torque... it sags, but the feet carry it
+    for _ in range(100):  # zero torque: the robot sinks, but its weight stays on the feet
         obs, _, absorbing, _ = env.step(np.zeros(12))
         if absorbing:
             break

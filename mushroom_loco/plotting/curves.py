@@ -115,7 +115,7 @@ def plot_grid_curves(
         }
         _draw(ax, lines, column, x)
         ax.set_ylabel(column)
-        ax.set_title(f"{column} by {axis} (mean over seeds; band or seeds: legend)")
+        ax.set_title(f"{column} by {axis} (mean over seeds)")
         written.append(_save(fig, Path(out_dir) / f"{column}_by_{axis}.png"))
     return written
 
@@ -142,6 +142,6 @@ def plot_panel_curves(
             _draw(ax, {label: runs for (label, v), runs in sorted(groups.items()) if v == value}, column, x)
             ax.set_title(f"{panel} {value}")
         axes[0, 0].set_ylabel(column)
-        fig.suptitle(f"{column} (mean over seeds; band or seeds: legend)")
+        fig.suptitle(f"{column} (mean over seeds)")
         written.append(_save(fig, Path(out_dir) / f"{column}_by_{panel}.png"))
     return written
