@@ -152,12 +152,13 @@ def test_launcher_test_mode_builds_grid_and_slurm_scripts(tmp_path, capsys):
     launcher.run(local=False, test=True)
     printed = capsys.readouterr().out
     scripts = sorted(tmp_path.rglob("slurm_*.sh"))
-    assert len(scripts) == 18 * 5 and printed.count("sbatch ") == 90  # 18 configurations × 5 seeds
+    assert len(scripts) == 19 * 5 and printed.count("sbatch ") == 95  # 19 configurations × 5 seeds
     text = "\n".join(script.read_text() for script in scripts)
     assert "mushroom_loco/experiments/imitation.py" in text
     assert "--env_name UnitreeA1.8dir_any_yaw.torque" in text and "--disc_info_constraint 0.1" in text
     assert "--n_steps_per_epoch 100000" in text and "--seed 4" in text
     assert "--algorithm AMP_BCE" in text and "grid___amp/algorithm___AMP" in text
+    assert "grid___faithful/config___thesis_code" in text and "--policy_standardize True" in text
     with pytest.raises(ValueError, match="unknown grid"):
         load_launcher().grid("everything")
 

@@ -20,27 +20,32 @@ from mushroom_loco.utils.files import atomic_path
 from mushroom_loco.zoo import POLICY_DIR, ZooEntry, ZooPolicy
 
 START_FRACTION = 0.45  # the A1 env's init_fraction: start states come from this part of each trajectory
+START_STRIDE = 10
 
 
-def start_states(dataset, fraction: float = START_FRACTION):
-    """The first ``fraction`` of each trajectory: all a dataset-start env ever draws from."""
+def start_states(dataset, fraction: float = START_FRACTION, stride: int = START_STRIDE):
+    """What a dataset-start env draws from — the first ``fraction`` of each trajectory — thinned so
+    the package stays small: from every ``stride``-th row on, the pair (row, row + 1) as its own
+    two-row trajectory (a start every 100 ms of the expert's walk at 100 Hz; pairs keep the rows'
+    velocities checkable against their positions). Use with ``init_fraction=1``."""
     from mushroom_loco.datasets import TrajectoryDataset
 
-    keep = [
-        np.arange(s.start, s.start + max(2, int(fraction * (s.stop - s.start))))
-        for s in dataset.trajectory_slices()
-    ]
-    rows = np.concatenate(keep)
-    lengths = np.cumsum([len(k) for k in keep])[:-1]
+    starts = np.concatenate(
+        [
+            np.arange(s.start, s.start + max(2, int(fraction * (s.stop - s.start))) - 1, stride)
+            for s in dataset.trajectory_slices()
+        ]
+    )
+    rows = np.stack([starts, starts + 1], axis=1).ravel()
     arrays = {
         name: getattr(dataset, name)[rows]
         for name in ("qpos", "qvel", "actions", "goals", "feet_pos", "contacts")
         if getattr(dataset, name, None) is not None
     }
     return TrajectoryDataset(
-        split_points=np.r_[0, lengths, len(rows)],
+        split_points=np.arange(0, len(rows) + 1, 2),
         action_mode=dataset.action_mode,
-        metadata={**dataset.metadata, "zoo_start_fraction": fraction},
+        metadata={**dataset.metadata, "zoo_start_states": {"fraction": fraction, "stride": stride}},
         **arrays,
     )
 
