@@ -147,14 +147,39 @@ def curves(configs: dict[str, Path], path: Path) -> Path:
     return path
 
 
+def zoo_table() -> str:
+    """The shipped policies' cards as a table (metrics measured by ``zoo.export``: 16 worlds × 1000 steps)."""
+    from mushroom_loco.zoo import ZOO
+
+    lines = [
+        "| policy | env | trained | R (mean / min over worlds) | speed (m/s) | touchdowns/s/foot (expert) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name in ZOO.names():
+        entry = ZOO.get(name)
+        m, t = entry.metrics, entry.training
+        expert = np.mean(entry.expert_gait.get("touchdowns_per_s", [np.nan]))
+        lines.append(
+            f"| {name} | {entry.env_name} | {t.get('experiment')}, {t.get('env_steps_to_best', 0) / 1e6:.2f} M steps "
+            f"| {m['R']:.1f} / {m['R_min']:.1f} | {m['forward_speed']:.2f} | {m['touchdowns_per_s']:.2f} ({expert:.2f}) |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("configs", nargs="+", help="LABEL=FOLDER")
+    parser.add_argument("configs", nargs="*", help="LABEL=FOLDER")
+    parser.add_argument("--zoo", action="store_true", help="write zoo.md, the shipped policies' table")
     parser.add_argument("--out", type=Path, default=Path("docs/results/time_to_walk"))
     parser.add_argument("--name", default="table")
     args = parser.parse_args(argv)
+    if args.zoo:
+        text = zoo_table()
+        (args.out / "zoo.md").write_text(text)
+        print(text)
+        return 0
     configs = dict(item.split("=", 1) for item in args.configs)
     configs = {label: Path(folder) for label, folder in configs.items()}
     text, records = table(configs)
