@@ -92,6 +92,7 @@ class UnitreeA1(LocoEnv):
             initial_state = DefaultPose(robot.default_qpos, robot.nv, random_yaw=walk.random_yaw)
         self.task = task
         self.reference = None
+        env_reward = Reward(reward)
         if reference is not None:
             from mushroom_loco.environments.a1_reference import imitation_reward_groups, reference_hook
 
@@ -103,7 +104,7 @@ class UnitreeA1(LocoEnv):
             self.reference = reference_hook(reference)
             kwargs["hooks"] = (*kwargs.get("hooks", ()), self.reference)
             kwargs["observation_parts"] = DEFAULT_PARTS + ("phase",)
-            kwargs["reward_groups"] = imitation_reward_groups(self.reference)
+            env_reward = Reward(groups=imitation_reward_groups(self.reference))
         if foot_forces:
             if "observation_parts" in kwargs:
                 raise ValueError("pass either foot_forces=True or observation_parts, not both")
@@ -116,7 +117,7 @@ class UnitreeA1(LocoEnv):
             goal=DirectionSpeedGoal(walk.directions),
             fall_limits=fall_limits,
             initial_state=initial_state,
-            reward=Reward(groups=kwargs.pop("reward_groups")) if reference is not None else Reward(reward),
+            reward=env_reward,
             **kwargs,
         )
 

@@ -116,7 +116,8 @@ def experiment(
             critic, weighted ``task_reward`` against the style group's 1 (AMP's setting, not the
             thesis's: it rewards the very quantity R measures);
         air_time_reward: with task_reward > 0, the weight of legged_gym's feet air time term in the task
-            group (Σ_feet (t_air − 0.25 s) at each touchdown): longer swings, the expert's cadence;
+            group (Σ_feet (t_air − 0.25 s) at each touchdown), meant for the expert's longer swings
+            (measured: faster to R ≥ 980, but a faster cadence; docs/results/time_to_walk);
         absorbing: the absorbing-state treatment of falls (Kostrikov et al. 2019,
             ``adversarial.absorbing``): the discriminator scores the state after a fall, whose
             value the falling step receives; pair it with a reward that can be negative (disc_reward=logit);
@@ -203,7 +204,8 @@ def experiment(
             seed,
             runner_files.run_dir,
         )
-        write_json(runner_files.run_dir / "expert_gait.json", gait_statistics(dataset))
+        if dataset.contacts is not None:  # the expert's cadence, to read the policy's against
+            write_json(runner_files.run_dir / "expert_gait.json", gait_statistics(dataset))
         if tracking:
             env_kwargs = {"reference": dataset}
         else:
