@@ -49,6 +49,7 @@ class MLPNetwork(nn.Module):
 
     def forward(self, state: torch.Tensor, *args, **kwargs) -> torch.Tensor:
         state = state.float()
-        if self.standardizer is not None:
-            state = self.standardizer(state)
+        standardizer = getattr(self, "standardizer", None)  # networks pickled before it existed lack it
+        if standardizer is not None:
+            state = standardizer(state)
         return self.net(state)

@@ -171,7 +171,7 @@ POLICY_OPTIMIZERS.register("ppo", _ppo)
 
 def shared_standardizer(agent: Agent) -> RunningStandardizer | None:
     """The standardizer policy and critic share (``PolicyOptimizerConfig.standardize``), or None."""
-    return agent.policy._mu.model.network.standardizer
+    return getattr(agent.policy._mu.model.network, "standardizer", None)
 
 
 def update_standardizer(agent: Agent, states: np.ndarray) -> None:

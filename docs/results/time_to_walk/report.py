@@ -159,9 +159,11 @@ def zoo_table() -> str:
         entry = ZOO.get(name)
         m, t = entry.metrics, entry.training
         expert = np.mean(entry.expert_gait.get("touchdowns_per_s", [np.nan]))
+        steps = t.get("env_steps_to_best", 0) / 1e6
         lines.append(
-            f"| {name} | {entry.env_name} | {t.get('experiment')}, {t.get('env_steps_to_best', 0) / 1e6:.2f} M steps "
-            f"| {m['R']:.1f} / {m['R_min']:.1f} | {m['forward_speed']:.2f} | {m['touchdowns_per_s']:.2f} ({expert:.2f}) |"
+            f"| {name} | {entry.env_name} | {t.get('experiment')}, {steps:.2f} M steps "
+            f"| {m['R']:.1f} / {m['R_min']:.1f} | {m['forward_speed']:.2f} "
+            f"| {m['touchdowns_per_s']:.2f} ({expert:.2f}) |"
         )
     return "\n".join(lines) + "\n"
 

@@ -58,19 +58,8 @@ class AbsorbingStyleReward(StyleReward):
         self.gamma = float(gamma)
         self.n_falls = 0
 
-    def start(self, env, ids: np.ndarray | None = None) -> None:
-        rows = env.observe(self.group)
-        if self.window is None and (rows.shape[1] + 1) * self.n_frames != self.component.n_input:
-            raise ValueError(
-                f"{self.n_frames} frames of group {self.group!r} ({rows.shape[1]} features + the absorbing "
-                f"indicator) do not match the discriminator's {self.component.n_input} inputs"
-            )
-        if self.window is None:
-            from mushroom_loco.algorithms.adversarial.features import FrameWindow
-
-            self.window = FrameWindow(len(rows), rows.shape[1], self.n_frames)
-        ids = np.arange(len(rows)) if ids is None else np.flatnonzero(ids) if ids.dtype == bool else ids
-        self.window.reset(ids, rows[ids])
+    def input_size(self, group_size: int) -> int:
+        return (group_size + 1) * self.n_frames  # each frame with its absorbing indicator
 
     def step(self, info: dict) -> np.ndarray:
         """The style reward (N,) of the step; a falling world's adds γ/(1 − γ)·r(absorbing)."""

@@ -74,14 +74,19 @@ class StyleReward:
         """(Re)start the windows of worlds ``ids`` (all by default) from their current state."""
         rows = env.observe(self.group)
         if self.window is None:
-            if rows.shape[1] * self.n_frames != self.component.n_input:
+            size = self.input_size(rows.shape[1])
+            if size != self.component.n_input:
                 raise ValueError(
-                    f"{self.n_frames} frames of group {self.group!r} ({rows.shape[1]} features) do not "
-                    f"match the discriminator's {self.component.n_input} inputs"
+                    f"{self.n_frames} frames of group {self.group!r} ({rows.shape[1]} features) make {size} "
+                    f"inputs, not the discriminator's {self.component.n_input}"
                 )
             self.window = FrameWindow(len(rows), rows.shape[1], self.n_frames)
         ids = np.arange(len(rows)) if ids is None else np.flatnonzero(ids) if ids.dtype == bool else ids
         self.window.reset(ids, rows[ids])
+
+    def input_size(self, group_size: int) -> int:
+        """Discriminator inputs of a window of ``n_frames`` rows of ``group_size`` features."""
+        return group_size * self.n_frames
 
     def step(self, info: dict) -> np.ndarray:
         """The style reward (N,) of the step whose ``info`` this is; stores its features."""
