@@ -86,15 +86,15 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
 
         clip = next(h.clip for h in hooks if getattr(h, "clip", None) is not None)
         card["expert_gait"] = gait_statistics(clip, reference_contacts(clip))
-    metrics_rows = (run_dir / "metrics.csv").read_text().splitlines()
-    header = metrics_rows[0].split(",")
-    best_row = dict(zip(header, metrics_rows[best["epoch"]].split(",")))
+    from mushroom_loco.experiments.runner import read_metrics
+
+    best_row = read_metrics(run_dir)[best["epoch"] - 1]
     card["training"] = {
         "experiment": config.get("algorithm") or config.get("method"),
         "run": str(run_dir),
         "best_epoch": best["epoch"],
-        "env_steps_to_best": int(float(best_row["env_steps"])) if "env_steps" in best_row else None,
-        "wall_time_to_best_s": float(best_row.get("wall_time", "nan")),
+        "env_steps_to_best": int(best_row["env_steps"]),
+        "wall_time_to_best_s": float(best_row.get("wall_time", float("nan"))),
         "config": {k: v for k, v in config.items() if k not in ("results_dir",)},
     }
     with atomic_path(POLICY_DIR / f"{name}.json") as tmp:  # a card without metrics, to evaluate from
