@@ -6,8 +6,9 @@ touchdowns per foot per second (the expert trots at ~2).
         "faithful=outputs/time_to_walk/faithful" "fast=outputs/time_to_walk/fast" ...
 
 Each LABEL=FOLDER holds one sub-folder per seed (``<results_dir>/<seed>/metrics.csv``). Runs of
-the thesis experiment (``imitation``) are read on ``R_stochastic`` (its best-agent pick) and
-``R_deterministic``; fast runs on ``R`` (deterministic, 1000 steps from dataset starts).
+the thesis experiment (``imitation``) give two rows and two line styles, ``R_deterministic`` and
+``R_stochastic`` (the thesis's pick: "we only evaluate the stochastic policies"); fast runs one,
+``R`` (deterministic, 1000 steps from dataset starts).
 """
 
 from __future__ import annotations
@@ -31,8 +32,12 @@ def read_rows(path: Path) -> list[dict[str, float]]:
         ]
 
 
-def r_column(rows: list[dict]) -> str:
-    return "R" if "R" in rows[0] else "R_deterministic"
+def r_columns(rows: list[dict]) -> tuple[str, ...]:
+    return ("R",) if "R" in rows[0] else ("R_deterministic", "R_stochastic")
+
+
+def column_label(label: str, column: str) -> str:
+    return f"{label}, stochastic R" if column == "R_stochastic" else label
 
 
 def run_summary(rows: list[dict], column: str) -> dict[str, float]:
@@ -78,16 +83,14 @@ def table(configs: dict[str, Path]) -> tuple[str, list[dict]]:
     ]
     records = []
     for label, folder in configs.items():
-        summaries = []
+        by_column: dict[str, list[dict]] = {}
         for metrics in sorted(folder.glob("*/metrics.csv")):
             rows = read_rows(metrics)
-            if rows:
-                summaries.append(run_summary(rows, r_column(rows)))
-                records.append({"configuration": label, "seed": metrics.parent.name, **summaries[-1]})
-        if not summaries:
-            continue
-
-        lines.append(_row(label, summaries))
+            for column in r_columns(rows) if rows else ():
+                name = column_label(label, column)
+                by_column.setdefault(name, []).append(run_summary(rows, column))
+                records.append({"configuration": name, "seed": metrics.parent.name, **by_column[name][-1]})
+        lines += [_row(name, summaries) for name, summaries in by_column.items()]
     return "\n".join(lines) + "\n", records
 
 
@@ -127,16 +130,21 @@ def curves(configs: dict[str, Path], path: Path) -> Path:
             rows = read_rows(metrics)
             if not rows:
                 continue
-            column = r_column(rows)
             x = [row["env_steps"] / 1e6 for row in rows]
-            (line,) = ax.plot(
-                x, [row[column] for row in rows], color=color, lw=1, label=label if k == 0 else None
-            )
-            color = line.get_color()
+            for column in r_columns(rows):
+                (line,) = ax.plot(
+                    x,
+                    [row[column] for row in rows],
+                    color=color,
+                    lw=1,
+                    ls="--" if column == "R_stochastic" else "-",
+                    label=column_label(label, column) if k == 0 else None,
+                )
+                color = line.get_color()
     ax.axhline(771, color="gray", ls=":", lw=1, label="stays put (771)")
     ax.axhline(980, color="black", ls="--", lw=0.8, label="R = 980")
     ax.set_xlabel("env steps (M)")
-    ax.set_ylabel("R (deterministic)")
+    ax.set_ylabel("R (deterministic; dashed: stochastic)")
     ax.set_ylim(0, 1000)
     ax.set_title("R per run (each seed a line)")
     ax.legend(fontsize=7)
