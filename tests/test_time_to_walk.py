@@ -156,3 +156,28 @@ def test_curves_show_two_seeds_themselves_and_clip_bands_to_the_metric_range():
     assert ys.min() >= 0.0 and ys.max() <= 1000.0
     assert "clipped to [0, 1000]" in ax.get_legend().get_texts()[0].get_text()
     plt.close("all")
+
+
+def test_walking_evaluator_samples_when_asked_and_restores_the_agent_flag():
+    from mushroom_loco.environments.vector import BatchedLocoEnv
+    from mushroom_loco.evaluation.walking import WalkingEvaluator
+
+    class FlagRecorder:
+        """Zero actions; remembers the deterministic flag at each call."""
+
+        deterministic = "untouched"
+
+        def __init__(self):
+            self.seen = []
+
+        def draw_action(self, obs):
+            self.seen.append(self.deterministic)
+            return np.zeros((len(obs), 12))
+
+    env = BatchedLocoEnv("UnitreeA1.straight.torque", 2, seed=0)
+    for deterministic in (True, False):
+        agent = FlagRecorder()
+        metrics = WalkingEvaluator(env, n_steps=3, deterministic=deterministic)(agent)
+        assert set(agent.seen) == {deterministic} and len(agent.seen) == 3
+        assert agent.deterministic == "untouched"
+        assert metrics["episode_length"] == 3.0

@@ -59,23 +59,33 @@ class WalkingEvaluator:
             a seeded run evaluates identically when repeated or resumed);
         n_steps (int, 1000): steps per evaluation (the thesis's horizon);
         record_world (int, None): keep world ``record_world``'s foot heights and contacts of the
-            last call in ``self.recording`` (for plots).
+            last call in ``self.recording`` (for plots);
+        deterministic (bool, True): evaluate the policy's mean; False samples its actions (the
+            thesis evaluated and picked its agents on the stochastic policy).
     """
 
-    def __init__(self, env: BatchedLocoEnv, n_steps: int = 1000, record_world: int | None = None) -> None:
+    def __init__(
+        self,
+        env: BatchedLocoEnv,
+        n_steps: int = 1000,
+        record_world: int | None = None,
+        deterministic: bool = True,
+    ) -> None:
         if n_steps < 2:
             raise ValueError(f"WalkingEvaluator needs n_steps >= 2, got {n_steps}")
         self.env, self.n_steps, self.record_world = env, int(n_steps), record_world
+        self.deterministic = bool(deterministic)
         core = env.core
         self._lin_vel, self._z = core._idx.lin_vel, core._z
         self._heading_goal = bool(getattr(core, "_heading_goal", False))
         self.recording: dict[str, np.ndarray] = {}
 
     def __call__(self, agent) -> dict[str, float]:
-        """Metrics of ``agent`` (its ``draw_action`` on (N, obs) batches, made deterministic here)."""
+        """Metrics of ``agent`` (its ``draw_action`` on (N, obs) batches, deterministic or not as
+        set here; the agent's own flag is restored afterwards)."""
         env, core = self.env, self.env.core
         was_deterministic = agent.deterministic
-        agent.deterministic = True
+        agent.deterministic = self.deterministic
         obs = env.reset()
         n = env.n_envs
         alive = np.ones(n, dtype=bool)
