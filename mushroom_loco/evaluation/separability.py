@@ -3,9 +3,8 @@
 For adversarial imitation that stalls (a policy that stands while its discriminator is ≈ 100 %
 sure), two questions decide where to look: does the discriminator pay a robot that moves like
 the expert more than the stalled policy (then the reward is fine and the policy optimizer is
-slow), and can even a simple classifier separate the expert from a robot that walks in our env
-(then the expert data hold something the env does not reach, and the discriminator exploits
-it). ``feature_auc`` ranks single features, ``linear_probe`` measures linear separability on
+slow), and which features separate the expert from a robot that does walk in our env (what a
+policy must match beyond walking, e.g. posture, and what a discriminator can latch onto). ``feature_auc`` ranks single features, ``linear_probe`` measures linear separability on
 held-out samples, ``discriminator_scores`` reads a trained reward model on given samples.
 """
 
