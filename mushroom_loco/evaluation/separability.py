@@ -4,8 +4,9 @@ For adversarial imitation that stalls (a policy that stands while its discrimina
 sure), two questions decide where to look: does the discriminator pay a robot that moves like
 the expert more than the stalled policy (then the reward is fine and the policy optimizer is
 slow), and which features separate the expert from a robot that does walk in our env (what a
-policy must match beyond walking, e.g. posture, and what a discriminator can latch onto). ``feature_auc`` ranks single features, ``linear_probe`` measures linear separability on
-held-out samples, ``discriminator_scores`` reads a trained reward model on given samples.
+policy must match beyond walking, e.g. posture, and what a discriminator can latch onto).
+``feature_auc`` ranks single features, ``linear_probe`` measures linear separability on held-out
+samples, ``discriminator_scores`` reads a trained reward model on given samples.
 """
 
 from __future__ import annotations
