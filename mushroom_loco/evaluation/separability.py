@@ -102,7 +102,7 @@ def discriminator_scores(reward_model, inputs: np.ndarray) -> dict[str, float]:
         raise ValueError(f"expected inputs of shape (N, {reward_model.n_input}), got {inputs.shape}")
     logits = reward_model.logits(inputs)
     return {
-        "reward": float(reward_model.reward(inputs).mean()),
+        "reward": float(reward_model.reward_from_logits(logits).mean()),
         "share_expert_like": float((logits > 0).mean()),
         "samples": len(inputs),
     }

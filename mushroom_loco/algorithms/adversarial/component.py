@@ -194,7 +194,12 @@ class AdversarialComponent:
     @torch.no_grad()
     def reward(self, inputs: np.ndarray) -> np.ndarray:
         logits, _ = self.discriminator(torch.as_tensor(np.asarray(inputs, dtype=np.float32)), sample=False)
-        reward = self._reward(logits)
+        return self.reward_from_logits(logits)
+
+    @torch.no_grad()
+    def reward_from_logits(self, logits: torch.Tensor | np.ndarray) -> np.ndarray:
+        """The (scaled) style reward of logits already computed (e.g. by ``logits``)."""
+        reward = self._reward(torch.as_tensor(logits))
         if self.config.reward_scale != 1.0:
             reward = reward * self.config.reward_scale
         return reward.numpy().astype(np.float64)
