@@ -33,22 +33,22 @@ ENV_NAME = "UnitreeA1.straight.torque"
 
 
 def rollout_pairs(env: BatchedLocoEnv, agent, n_steps: int, to_obs, deterministic: bool = True) -> np.ndarray:
-    """(s, s') pairs of 37-D disc states along rollouts (worlds restart after a fall or a
-    time-out; pairs across a restart are dropped)."""
+    """(s, s') pairs of 37-D disc states along rollouts; a world restarts after a fall or a
+    time-out, and the pair of that last step is left out (it is the one a reset could touch)."""
     core = env.core
     agent.deterministic = deterministic
     obs = env.reset()
-    before = to_obs(core.qpos.copy(), core.qvel.copy(), core.goal.copy())
+    before = to_obs(core.qpos, core.qvel, core.goal)
     pairs = []
     for _ in range(n_steps):
         obs, _, absorbing, info = env.step(np.asarray(agent.draw_action(obs)).reshape(env.n_envs, -1))
-        after = to_obs(core.qpos.copy(), core.qvel.copy(), core.goal.copy())
+        after = to_obs(core.qpos, core.qvel, core.goal)
         ended = np.asarray(absorbing) | np.asarray(info["timeout"])
         keep = ~ended
         pairs.append(np.concatenate([before[keep], after[keep]], axis=1))
         if ended.any():
             obs = env.reset(mask=ended)
-            after = to_obs(core.qpos.copy(), core.qvel.copy(), core.goal.copy())
+            after = to_obs(core.qpos, core.qvel, core.goal)
         before = after
     return np.concatenate(pairs).astype(np.float32)
 
