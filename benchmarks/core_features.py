@@ -24,8 +24,8 @@ import time
 import numpy as np
 
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.randomization import ModelRandomizer, RandomizationRanges
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.mdp.randomization import ModelRandomizer, RandomizationRanges
 
 RANGES = RandomizationRanges(body_mass=(0.8, 1.2), friction=(0.6, 1.4), kp=(0.9, 1.1))
 

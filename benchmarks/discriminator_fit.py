@@ -44,7 +44,7 @@ def positives_for(name: str, rng: np.random.Generator):
         return GO2_DIFF, ZeroSamples(GO2_DIFF)
     from mushroom_loco.algorithms.adversarial.batched import StateFeatures
     from mushroom_loco.datasets import MotionLibrary
-    from mushroom_loco.environments.vector import BatchedLocoEnv
+    from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
     env = BatchedLocoEnv("UnitreeGo2.trot", 1, seed=0, discriminator_features=True)
     library = MotionLibrary([env.core.hooks[0].clip], loop=False)

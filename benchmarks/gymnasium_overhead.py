@@ -24,7 +24,7 @@ import numpy as np
 
 from mushroom_loco.adapters import LocoGymEnv, LocoVectorEnv, env_id
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
 ENV = "UnitreeA1.straight.position"
 

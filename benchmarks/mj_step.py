@@ -14,8 +14,8 @@ import time
 import mujoco
 import numpy as np
 
-from mushroom_loco.environments.control import PositionControl
-from mushroom_loco.environments.model import build_model
+from mushroom_loco.environments.core.model import build_model
+from mushroom_loco.environments.mdp.control import PositionControl
 from mushroom_loco.robots import available_robots, get_robot
 from mushroom_loco.robots.statics import StandingController
 

@@ -25,7 +25,7 @@ from mushroom_rl.core import Core
 from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig, build_policy_optimizer
 from mushroom_loco.algorithms.vector_core import VectorCore
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
 ENV = "UnitreeA1.straight.position"
 

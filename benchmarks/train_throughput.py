@@ -21,7 +21,7 @@ import torch
 from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
 ENV = "UnitreeGo2.trot"
 

@@ -19,7 +19,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import numpy as np  # noqa: E402
 
 from mushroom_loco.environments import LocoEnv  # noqa: E402
-from mushroom_loco.environments.rendering import write_video  # noqa: E402
+from mushroom_loco.environments.core.rendering import write_video  # noqa: E402
 from mushroom_loco.utils.files import atomic_path  # noqa: E402
 
 

@@ -58,8 +58,8 @@ class GoalKeys:
     """
 
     def __init__(self, env) -> None:
-        from mushroom_loco.environments.commands import VelocityCommand
-        from mushroom_loco.environments.goals import DirectionSpeedGoal
+        from mushroom_loco.environments.mdp.commands import VelocityCommand
+        from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
 
         self.env, self.core, self.space = env, env.core, env.goal_space
         if isinstance(self.space, DirectionSpeedGoal):
@@ -258,7 +258,7 @@ def play(
         width, height: video frame size;
         env_options: further keyword arguments of ``LocoEnv.make``.
     """
-    from mushroom_loco.cli.common import has_display
+    from mushroom_loco.utils.command_line import has_display
 
     env = make_env(env_name, seed, prior_weight, **(env_options or {}))
     check_agent_fits(agent, env, env_name)
@@ -280,7 +280,7 @@ def play(
 
 def record(agent, env, keys: GoalKeys, path: Path, n_steps: int, width: int, height: int) -> Path:
     """``n_steps`` control steps of world 0 as an MP4 of at most ``VIDEO_FPS`` frames per second."""
-    from mushroom_loco.environments.rendering import write_video
+    from mushroom_loco.environments.core.rendering import write_video
 
     dt = env.info.dt
     every = max(1, round(1.0 / (dt * VIDEO_FPS)))

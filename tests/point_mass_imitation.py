@@ -8,9 +8,9 @@ import numpy as np
 import torch
 from mushroom_rl.core import Agent, Core
 from mushroom_rl.utils.dataset import compute_J
+from point_mass import PointMass
 
 from mushroom_loco.algorithms import Demonstrations, PolicyOptimizerConfig
-from mushroom_loco.environments.point_mass import PointMass
 
 POLICY = PolicyOptimizerConfig(
     kind="ppo",

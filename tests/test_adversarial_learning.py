@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 import torch
 from point_mass_imitation import POLICY, point_mass_task
+from point_mass_tracking import PointMassTracking, tracking_error
 
 from mushroom_loco.algorithms import AMP, GAIL, DiscriminatorConfig, preset
 from mushroom_loco.algorithms.adversarial import AdversarialComponent, ZeroSamples
 from mushroom_loco.algorithms.adversarial.batched import StyleReward
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
-from mushroom_loco.environments.point_mass_tracking import PointMassTracking, tracking_error
 
 
 @pytest.mark.learning

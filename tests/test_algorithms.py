@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import torch
 from mushroom_rl.core import Core
+from point_mass import PointMass
 
 from mushroom_loco.algorithms import (
     GAIL,
@@ -21,7 +22,6 @@ from mushroom_loco.algorithms import (
     VariationalDiscriminator,
 )
 from mushroom_loco.algorithms.adversarial import LOSSES, REWARDS, ExpertSamples, bernoulli_entropy
-from mushroom_loco.environments.point_mass import PointMass
 
 SMALL_POLICY = dict(actor_hidden=(16,), critic_hidden=(16,), critic_epochs=1, ppo_epochs=1)
 SMALL_DISC = dict(hidden=(16,), batch_size=64, z_size=4, fit_every=1)

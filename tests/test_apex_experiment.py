@@ -10,10 +10,10 @@ import pytest
 from killing import kill_after_checkpoint, metric_cells
 
 from mushroom_loco.algorithms.ppo import BatchedPPO
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.evaluation.tracking import TrackingEvaluator
 from mushroom_loco.experiments.apex import experiment
-from mushroom_loco.experiments.runner import read_metrics
+from mushroom_loco.experiments.common.runner import read_metrics
 
 TINY = dict(
     n_epochs=2,

@@ -20,9 +20,9 @@ from mushroom_loco.datasets.importers.apex import (
     load_apex_csv,
     read_apex_columns,
 )
+from mushroom_loco.environments.motion.go2_clips import clip_names, reference_clip
 from mushroom_loco.registry import UnknownNameError
 from mushroom_loco.robots import get_robot
-from mushroom_loco.robots.go2.reference import clip_names, reference_clip
 from mushroom_loco.rotations import quat_to_matrix
 
 DATA = Path(__file__).parent / "data" / "apex"

@@ -12,11 +12,11 @@ import pytest
 
 from mushroom_loco.datasets import validate
 from mushroom_loco.datasets.validation import velocity_consistency
+from mushroom_loco.environments.motion.g1_clips import clip_names, reference_clip
 from mushroom_loco.expert_generation.biped import WalkPlan, checks, generate
 from mushroom_loco.expert_generation.biped import arms as arm_poses
 from mushroom_loco.expert_generation.biped.library import CLIP_PLANS
 from mushroom_loco.robots.g1 import G1
-from mushroom_loco.robots.g1.reference import clip_names, reference_clip
 from mushroom_loco.rotations import quat_to_rpy
 
 ZMP_TOLERANCE = 0.0  # m: the multibody ZMP must stay inside the support polygon (no violation at all)

@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 from mushroom_loco.cli import bench, envs, import_motion, play, train
-from mushroom_loco.cli.docstrings import option_texts
-from mushroom_loco.cli.experiment_args import experiment_parser, parse_experiment_args
 from mushroom_loco.cli.main import COMMANDS, main
+from mushroom_loco.experiments.common.command_line import experiment_parser, parse_experiment_args
+from mushroom_loco.utils.docstrings import option_texts
 
 ROOT = Path(__file__).resolve().parents[1]
 HEAVY = ("torch", "mujoco", "mushroom_rl")
@@ -393,7 +393,7 @@ def test_goal_keys_on_velocity_commands_and_gaits():
 
 def test_vector_core_refuses_step_counts_that_do_not_add_up():
     from mushroom_loco.algorithms.vector_core import VectorCore
-    from mushroom_loco.environments.vector import BatchedLocoEnv
+    from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
     core = VectorCore(None, BatchedLocoEnv("UnitreeA1.straight.torque", 2, seed=0))
     with pytest.raises(ValueError, match="n_steps=250 is not a multiple of n_steps_per_fit=100.*200 or 300"):

@@ -20,7 +20,7 @@ from mushroom_loco.environments import (
     UnitreeA1,
     UnknownEnvironmentError,
 )
-from mushroom_loco.environments.rendering import write_video
+from mushroom_loco.environments.core.rendering import write_video
 from mushroom_loco.rotations import quat_multiply, quat_to_rpy
 
 

@@ -7,10 +7,10 @@ import pytest
 
 from mushroom_loco.algorithms.vector_core import VectorCore
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.control import ControlMode, PDControl, TorqueControl
-from mushroom_loco.environments.hooks import Hook, PhaseClock
-from mushroom_loco.environments.randomization import ModelRandomizer, RandomizationRanges
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.mdp.control import ControlMode, PDControl, TorqueControl
+from mushroom_loco.environments.mdp.hooks import Hook, PhaseClock
+from mushroom_loco.environments.mdp.randomization import ModelRandomizer, RandomizationRanges
 
 ENV = "UnitreeA1.straight.position"
 
@@ -68,8 +68,8 @@ class TimeTorque(ControlMode):
 
 
 def test_substep_control_law_runs_at_every_physics_substep():
-    from mushroom_loco.environments.goals import DirectionSpeedGoal
-    from mushroom_loco.environments.unitree_a1 import THESIS_FALL_LIMITS
+    from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
+    from mushroom_loco.environments.tasks.unitree_a1 import THESIS_FALL_LIMITS
     from mushroom_loco.robots import get_robot
 
     robot = get_robot("a1")
@@ -296,7 +296,7 @@ def test_observation_noise_is_per_term_on_live_states_only_and_seeded():
 
 def test_worlds_left_out_of_a_masked_step_draw_no_noise():
     """A world not stepped keeps its generator, so it stays in step with a single env of its seed."""
-    from mushroom_loco.environments.vector import BatchedLocoEnv
+    from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
     noise = {"policy": {"joint_vel": 0.5}}
     batched = BatchedLocoEnv(ENV, 2, seed=3, n_threads=1, observation_noise=noise)

@@ -7,7 +7,7 @@ import pytest
 
 from mushroom_loco.datasets import load_dataset, save_dataset, velocity_consistency
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.goals import EIGHT_DIRECTIONS
+from mushroom_loco.environments.mdp.goals import EIGHT_DIRECTIONS
 from mushroom_loco.expert_generation.backends.registry import UnknownBackendError, make_backend
 from mushroom_loco.expert_generation.gaits import GAITS, GaitScheduler, UnknownGaitError, get_gait
 from mushroom_loco.expert_generation.leg_kinematics import foot_jacobian, foot_position, inverse_kinematics

@@ -12,10 +12,10 @@ from mushroom_loco.algorithms.adversarial.absorbing import AbsorbingStyleReward,
 from mushroom_loco.algorithms.behavior_cloning import clone_behaviour
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
 from mushroom_loco.datasets import load_dataset
-from mushroom_loco.environments.a1_reference import walking_cycles
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.tasks.a1_reference import walking_cycles
+from mushroom_loco.experiments.common.runner import read_metrics
 from mushroom_loco.experiments.fast_imitation import FAST, experiment
-from mushroom_loco.experiments.runner import read_metrics
 
 DATA = Path(__file__).parent / "data" / "a1_expert_small.npz"
 TINY = dict(

@@ -7,10 +7,10 @@ import pytest
 from g1_clips import gliding_clip
 
 from mushroom_loco.environments import UnitreeG1
-from mushroom_loco.environments.unitree_g1 import fall_bodies
-from mushroom_loco.environments.vector import BatchedLocoEnv
-from mushroom_loco.environments.view import StateView
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.tasks.unitree_g1 import fall_bodies
 from mushroom_loco.evaluation.map_metrics import ERRORS, MapEvaluator
+from mushroom_loco.kinematics.view import StateView
 from mushroom_loco.robots import get_robot
 from mushroom_loco.rotations import yaw_quaternion
 

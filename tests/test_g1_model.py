@@ -6,8 +6,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from mushroom_loco.environments.control import PositionControl
-from mushroom_loco.environments.model import build_model
+from mushroom_loco.environments.core.model import build_model
+from mushroom_loco.environments.mdp.control import PositionControl
 from mushroom_loco.robots.g1 import G1
 from mushroom_loco.robots.g1 import spec as g1
 from mushroom_loco.robots.statics import StandingController

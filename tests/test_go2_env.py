@@ -7,12 +7,12 @@ import pytest
 from mushroom_rl.core import Agent, Core
 
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.perturbations import VelocityPush
-from mushroom_loco.environments.randomization import APEX_RANDOMIZATION
-from mushroom_loco.environments.rewards import RewardContext
-from mushroom_loco.environments.unitree_go2 import APEX_DEFAULT_POSE, GO2_TASKS
-from mushroom_loco.environments.vector import BatchedLocoEnv
-from mushroom_loco.environments.view import StateView
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.mdp.perturbations import VelocityPush
+from mushroom_loco.environments.mdp.randomization import APEX_RANDOMIZATION
+from mushroom_loco.environments.mdp.rewards import RewardContext
+from mushroom_loco.environments.tasks.unitree_go2 import APEX_DEFAULT_POSE, GO2_TASKS
+from mushroom_loco.kinematics.view import StateView
 
 REFERENCE_TASKS = ("trot", "pace", "pronk", "canter", "multi")
 QUIET = dict(randomization=None, pushes=False)
@@ -27,7 +27,7 @@ def test_tasks_are_registered_with_the_apex_timing():
 
 
 def test_reward_weights_are_per_second_as_legged_gym():
-    from mushroom_loco.environments.unitree_go2 import reward_groups
+    from mushroom_loco.environments.tasks.unitree_go2 import reward_groups
 
     env = LocoEnv.make("UnitreeGo2.trot")
     paper = reward_groups("paper", env.reference)

@@ -4,8 +4,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from mushroom_loco.environments.control import PositionControl, TorqueControl
-from mushroom_loco.environments.model import build_model
+from mushroom_loco.environments.core.model import build_model
+from mushroom_loco.environments.mdp.control import PositionControl, TorqueControl
 from mushroom_loco.robots import get_robot
 from mushroom_loco.robots.statics import stance_torques
 

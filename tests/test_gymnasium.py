@@ -29,7 +29,7 @@ from mushroom_loco.adapters import (  # noqa: E402
 )
 from mushroom_loco.algorithms import Demonstrations  # noqa: E402
 from mushroom_loco.environments import ActionError, LocoEnv, UnknownEnvironmentError  # noqa: E402
-from mushroom_loco.environments.vector import BatchedLocoEnv  # noqa: E402
+from mushroom_loco.environments.core.batched import BatchedLocoEnv  # noqa: E402
 
 A1 = "UnitreeA1.straight.torque"
 GO2 = "UnitreeGo2.trot"
@@ -60,7 +60,7 @@ def test_core_package_does_not_import_gymnasium_and_a_missing_extra_is_named():
     code = (
         "import sys\n"
         "import mushroom_loco, mushroom_loco.environments, mushroom_loco.algorithms\n"
-        "import mushroom_loco.environments.vector, mushroom_loco.datasets\n"
+        "import mushroom_loco.environments.core.batched, mushroom_loco.datasets\n"
         "assert 'gymnasium' not in sys.modules, 'the core package imported gymnasium'\n"
         "sys.modules['gymnasium'] = None  # as if the extra were not installed\n"
         "try:\n"

@@ -15,9 +15,9 @@ from g1_clips import gliding_clip
 from killing import kill_after_checkpoint, metric_cells
 
 from mushroom_loco.datasets import save_dataset
-from mushroom_loco.environments.wrist_forces import ForceCurriculum
+from mushroom_loco.environments.tasks.wrist_forces import ForceCurriculum
+from mushroom_loco.experiments.common.runner import read_metrics
 from mushroom_loco.experiments.map_g1 import TEST_FORCES, experiment
-from mushroom_loco.experiments.runner import read_metrics
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = dict(

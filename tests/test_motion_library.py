@@ -310,7 +310,7 @@ def test_sampled_clamped_windows_stay_inside_their_clip():
 
 def test_demo_features_equal_the_env_observation_of_the_same_state():
     from mushroom_loco.environments import LocoEnv
-    from mushroom_loco.robots.go2.reference import reference_clip
+    from mushroom_loco.environments.motion.go2_clips import reference_clip
 
     env = LocoEnv.make("UnitreeGo2.trot")
     clip = reference_clip("trot")

@@ -6,9 +6,10 @@ import pytest
 
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.multi_gait import MultiGaitReference
-from mushroom_loco.environments.reference import ReferenceMotion
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.motion.go2_clips import reference_clip
+from mushroom_loco.environments.motion.multi_gait import MultiGaitReference
+from mushroom_loco.environments.motion.reference import ReferenceMotion
 from mushroom_loco.plotting.gait_pattern import (
     contact_statistics,
     gait_pattern,
@@ -16,7 +17,6 @@ from mushroom_loco.plotting.gait_pattern import (
     plot_gait_pattern,
     reference_contacts,
 )
-from mushroom_loco.robots.go2.reference import reference_clip
 
 GAITS = ("pace", "pronk", "trot", "canter")
 QUIET = dict(n_threads=1, pushes=False, randomization=None)

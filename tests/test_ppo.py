@@ -261,8 +261,8 @@ def test_weights_of_another_number_of_groups_than_the_runner_reads():
 
 # (g) the Go2 ---------------------------------------------------------------------------------------
 def test_runner_on_go2_trot_with_two_critics_and_the_critic_group():
-    from mushroom_loco.environments.base import LocoEnv
-    from mushroom_loco.environments.vector import BatchedLocoEnv
+    from mushroom_loco.environments.core.batched import BatchedLocoEnv
+    from mushroom_loco.environments.core.single import LocoEnv
 
     env = BatchedLocoEnv("UnitreeGo2.trot", 4, seed=0)
     critic_dim = env.core.observations["critic"].dim
@@ -305,8 +305,8 @@ def test_action_prior_schedules_match_the_paper_at_the_same_fraction_of_training
 
 def test_runner_hands_the_prior_weight_to_the_env_and_evaluation_runs_without_it():
     from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
-    from mushroom_loco.environments.base import LocoEnv
-    from mushroom_loco.environments.vector import BatchedLocoEnv
+    from mushroom_loco.environments.core.batched import BatchedLocoEnv
+    from mushroom_loco.environments.core.single import LocoEnv
 
     env = BatchedLocoEnv("UnitreeGo2.trot", 2, seed=0, randomization=None, pushes=False)
     agent = BatchedPPO(

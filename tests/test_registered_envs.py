@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from mushroom_loco.environments import ENVIRONMENTS, ActionError, LocoEnv, environment_names
-from mushroom_loco.environments.control import CONTROL_MODES
-from mushroom_loco.environments.unitree_a1 import A1_TASKS
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.mdp.control import CONTROL_MODES
+from mushroom_loco.environments.tasks.unitree_a1 import A1_TASKS
 
 NAMES = environment_names()
 

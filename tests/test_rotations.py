@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from mushroom_loco.datasets import TrajectoryDataset
-from mushroom_loco.environments.state import StateLayout
+from mushroom_loco.kinematics.layout import StateLayout
 from mushroom_loco.robots import get_robot
 from mushroom_loco.rotations import (
     quat_to_matrix,

@@ -4,14 +4,14 @@ times within an episode, per-world seeding, options."""
 import numpy as np
 import pytest
 
-from mushroom_loco.environments.commands import VelocityCommand
-from mushroom_loco.environments.control import PDControl
-from mushroom_loco.environments.core import LocoWorlds, WorldPieces
-from mushroom_loco.environments.goals import DirectionSpeedGoal
-from mushroom_loco.environments.rewards import REWARD_TERMS, Reward, RewardContext
-from mushroom_loco.environments.steering import MIMICKIT_WEIGHTS, SteeringCommand
-from mushroom_loco.environments.termination import FallLimits
-from mushroom_loco.environments.view import StateView
+from mushroom_loco.environments.core.worlds import LocoWorlds, WorldPieces
+from mushroom_loco.environments.mdp.commands import VelocityCommand
+from mushroom_loco.environments.mdp.control import PDControl
+from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
+from mushroom_loco.environments.mdp.rewards import REWARD_TERMS, Reward, RewardContext
+from mushroom_loco.environments.mdp.termination import FallLimits
+from mushroom_loco.environments.tasks.steering import MIMICKIT_WEIGHTS, SteeringCommand
+from mushroom_loco.kinematics.view import StateView
 from mushroom_loco.robots import get_robot
 
 G1 = get_robot("g1")

@@ -14,8 +14,8 @@ from mushroom_loco.algorithms.policy_optimizers import (
     shared_standardizer,
 )
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.foot_forces import THESIS_FOOT_ORDER, ContactForceWindow
-from mushroom_loco.environments.observation import DEFAULT_PARTS
+from mushroom_loco.environments.mdp.foot_forces import THESIS_FOOT_ORDER, ContactForceWindow
+from mushroom_loco.environments.mdp.observation import DEFAULT_PARTS
 from mushroom_loco.evaluation.walking import touchdowns_per_second
 from mushroom_loco.plotting.curves import _draw, metric_range
 
@@ -159,7 +159,7 @@ def test_curves_show_two_seeds_themselves_and_clip_bands_to_the_metric_range():
 
 
 def test_walking_evaluator_samples_when_asked_and_restores_the_agent_flag():
-    from mushroom_loco.environments.vector import BatchedLocoEnv
+    from mushroom_loco.environments.core.batched import BatchedLocoEnv
     from mushroom_loco.evaluation.walking import WalkingEvaluator
 
     class FlagRecorder:

@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.observation import Observation, ObsSizes
-from mushroom_loco.environments.rewards import RewardContext
-from mushroom_loco.environments.tracking import DEEPMIMIC_REWARDS, TrackingOptions, six_d
-from mushroom_loco.environments.vector import BatchedLocoEnv
-from mushroom_loco.environments.view import MissingStateError
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.mdp.observation import Observation, ObsSizes
+from mushroom_loco.environments.mdp.rewards import RewardContext
+from mushroom_loco.environments.motion.tracking import DEEPMIMIC_REWARDS, TrackingOptions, six_d
+from mushroom_loco.kinematics.view import MissingStateError
 
 QUIET = dict(randomization=None, pushes=False)
 TRACKED = dict(tracking=True, **QUIET)

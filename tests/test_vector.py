@@ -12,7 +12,7 @@ from mushroom_loco.algorithms import GAIL, VAIL, Demonstrations, DiscriminatorCo
 from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig, build_policy_optimizer
 from mushroom_loco.algorithms.vector_core import VectorCore
 from mushroom_loco.environments import ActionError, InitialState, LocoEnv
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
 ENV = "UnitreeA1.8dir_any_yaw.torque"
 SMALL_POLICY = dict(actor_hidden=(16,), critic_hidden=(16,), critic_epochs=1, ppo_epochs=1)

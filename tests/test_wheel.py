@@ -19,7 +19,7 @@ CHECK = textwrap.dedent(
     import numpy as np
     import mushroom_loco
     from mushroom_loco.environments import LocoEnv, environment_names
-    from mushroom_loco.environments.vector import BatchedLocoEnv
+    from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
     venv = Path(sys.argv[1]).resolve()
     assert venv in Path(mushroom_loco.__file__).resolve().parents, mushroom_loco.__file__

@@ -8,12 +8,12 @@ import mujoco
 import numpy as np
 import pytest
 
-from mushroom_loco.environments.control import PDControl
-from mushroom_loco.environments.core import LocoWorlds, WorldPieces
-from mushroom_loco.environments.goals import DirectionSpeedGoal
-from mushroom_loco.environments.hooks import TrainingProgress
-from mushroom_loco.environments.termination import FallLimits
-from mushroom_loco.environments.wrist_forces import (
+from mushroom_loco.environments.core.worlds import LocoWorlds, WorldPieces
+from mushroom_loco.environments.mdp.control import PDControl
+from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
+from mushroom_loco.environments.mdp.hooks import TrainingProgress
+from mushroom_loco.environments.mdp.termination import FallLimits
+from mushroom_loco.environments.tasks.wrist_forces import (
     CONFIGURATIONS,
     ForceCurriculum,
     ForceOverride,

@@ -23,7 +23,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from mushroom_loco.environments import LocoEnv, UnknownEnvironmentError, environment_names
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
 NAMESPACE = "mushroom_loco"
 VERSION = 0

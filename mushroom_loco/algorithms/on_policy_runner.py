@@ -15,7 +15,7 @@ import numpy as np
 
 from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
 from mushroom_loco.algorithms.ppo import BatchedPPO
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
 
 class OnPolicyRunner:

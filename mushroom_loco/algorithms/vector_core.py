@@ -15,7 +15,7 @@ from mushroom_rl.policy import GaussianTorchPolicy
 from tqdm import tqdm
 
 from mushroom_loco.algorithms.policy_optimizers import sample_gaussian_policy
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
 
 class TransitionBuffer:

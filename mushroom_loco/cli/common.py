@@ -1,60 +1,19 @@
-"""Pieces every subcommand uses: the help formatter (each option's default on its help line), the
+"""Pieces every subcommand uses: the help formatter (``utils.command_line``), the
 error a command reports without a traceback, and ``KEY=VALUE`` options. Standard library only, so
 that ``--help`` stays fast."""
 
 from __future__ import annotations
 
-import argparse
 import json
-import os
-import sys
-import textwrap
 from pathlib import Path
+
+from mushroom_loco.utils.command_line import HelpFormatter, default_note, has_display, one_line, show_default
 
 PROG = "mushroom-loco"
 
 
 class CommandError(Exception):
     """A problem of the command line or its inputs: printed as ``<prog>: error: ...``, exit status 2."""
-
-
-class HelpFormatter(argparse.RawDescriptionHelpFormatter):
-    """Descriptions as written (line breaks kept); every option that takes a value shows its default
-    unless its help already mentions one (flags, which take none, are off unless given); help lines
-    wrap at spaces only."""
-
-    def _split_lines(self, text: str, width: int) -> list[str]:
-        # argparse's own, but never breaking "comma-separated" or "GAILfO-PPO" at the hyphen
-        return textwrap.wrap(" ".join(text.split()), width, break_on_hyphens=False)
-
-    def _get_help_string(self, action: argparse.Action) -> str:
-        text = action.help or ""
-        note = default_note(action)
-        if note and "%(default)" not in text and "default" not in text:
-            text = f"{text} {note}" if text else note
-        return text
-
-
-def default_note(action: argparse.Action) -> str | None:
-    """'(default: X)' for an action that takes a value and has a default, else None (help-escaped)."""
-    takes_value = action.nargs in ("?", "*") if not action.option_strings else action.nargs != 0
-    if not takes_value or action.default is argparse.SUPPRESS or action.default is None:
-        return None
-    return f"(default: {show_default(action.default).replace('%', '%%')})"
-
-
-def show_default(value: object) -> str:
-    if isinstance(value, str):
-        return value if value else "''"
-    if isinstance(value, list | tuple):
-        return " ".join(str(v) for v in value) if value else "none"
-    if isinstance(value, Path):
-        return str(value)
-    return str(value)
-
-
-def one_line(text: str) -> str:
-    return " ".join(text.split())
 
 
 def parse_key_values(pairs: list[str] | None, what: str = "option") -> dict[str, object]:
@@ -72,13 +31,19 @@ def parse_key_values(pairs: list[str] | None, what: str = "option") -> dict[str,
     return values
 
 
-def has_display() -> bool:
-    """Whether a window can open: an X11 or Wayland display (macOS: always, under mjpython)."""
-    if sys.platform == "darwin":
-        return True
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-
-
 def repository_root() -> Path:
     """The folder above the package: a source checkout's root (in an installed wheel, site-packages)."""
     return Path(__file__).resolve().parents[2]
+
+
+__all__ = [
+    "PROG",
+    "CommandError",
+    "HelpFormatter",
+    "default_note",
+    "has_display",
+    "one_line",
+    "parse_key_values",
+    "repository_root",
+    "show_default",
+]

@@ -55,7 +55,7 @@ def main(argv: list[str], prog: str) -> int:
     if argv[0].startswith("-") or argv[0] not in EXPERIMENTS:
         parser.parse_args(argv[:1])  # help, or the error that lists the experiments
         return 2
-    from mushroom_loco.cli.experiment_args import parse_experiment_args
+    from mushroom_loco.experiments.common.command_line import parse_experiment_args
 
     name, rest = argv[0], argv[1:]
     function = importlib.import_module(EXPERIMENTS[name].module).experiment

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mushroom_loco.robots.layout import as_index
+from mushroom_loco.kinematics.layout import as_index
 from mushroom_loco.rotations import quat_multiply, rotation_matrix_z, yaw_quaternion
 
 from .format import DatasetError, TrajectoryDataset

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from mushroom_loco.robots.layout import StateLayout
+from mushroom_loco.kinematics.layout import StateLayout
 from mushroom_loco.robots.spec import FREE_NQ
 
 FORMAT_VERSION = 1

@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from mushroom_loco.robots.layout import StateLayout, as_index
+from mushroom_loco.kinematics.layout import StateLayout, as_index
 
 from .format import DatasetError, TrajectoryDataset
 from .validation import validate

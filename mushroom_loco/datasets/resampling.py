@@ -13,7 +13,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.spatial.transform import Rotation, RotationSpline
 
-from mushroom_loco.robots.layout import StateLayout, as_index
+from mushroom_loco.kinematics.layout import StateLayout, as_index
 from mushroom_loco.robots.spec import FREE_NQ
 from mushroom_loco.rotations import wxyz_to_xyzw, xyzw_to_wxyz
 

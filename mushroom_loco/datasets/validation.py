@@ -13,7 +13,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from mushroom_loco.robots.layout import StateLayout, as_index
+from mushroom_loco.kinematics.layout import StateLayout, as_index
 from mushroom_loco.robots.spec import FREE_NQ, FREE_NV
 from mushroom_loco.rotations import quat_conjugate, quat_multiply, quat_to_rotvec
 

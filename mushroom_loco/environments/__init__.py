@@ -1,23 +1,23 @@
 """Environments: ``LocoEnv`` and the robots' tasks, built from named pieces."""
 
-from mushroom_loco.environments.base import ActionError, LocoEnv
-from mushroom_loco.environments.control import ControlMode, PositionControl, TorqueControl, make_control
-from mushroom_loco.environments.goals import EIGHT_DIRECTIONS, DirectionSpeedGoal, ellipse_speed
-from mushroom_loco.environments.initial_state import DatasetStates, DefaultPose, InitialState
-from mushroom_loco.environments.observation import DEFAULT_PARTS, Observation
-from mushroom_loco.environments.registry import ENVIRONMENTS, UnknownEnvironmentError
-from mushroom_loco.environments.rewards import Reward
-from mushroom_loco.environments.termination import FallCheck, FallLimits
-from mushroom_loco.environments.unitree_a1 import A1_TASKS, THESIS_FALL_LIMITS, UnitreeA1
-from mushroom_loco.environments.unitree_g1 import G1_TASKS, UnitreeG1
-from mushroom_loco.environments.unitree_go2 import GO2_TASKS, UnitreeGo2
+from mushroom_loco.environments.core.registry import ENVIRONMENTS, UnknownEnvironmentError
+from mushroom_loco.environments.core.single import ActionError, LocoEnv
+from mushroom_loco.environments.mdp.control import ControlMode, PositionControl, TorqueControl, make_control
+from mushroom_loco.environments.mdp.goals import EIGHT_DIRECTIONS, DirectionSpeedGoal, ellipse_speed
+from mushroom_loco.environments.mdp.initial_state import DatasetStates, DefaultPose, InitialState
+from mushroom_loco.environments.mdp.observation import DEFAULT_PARTS, Observation
+from mushroom_loco.environments.mdp.rewards import Reward
+from mushroom_loco.environments.mdp.termination import FallCheck, FallLimits
+from mushroom_loco.environments.tasks.unitree_a1 import A1_TASKS, THESIS_FALL_LIMITS, UnitreeA1
+from mushroom_loco.environments.tasks.unitree_g1 import G1_TASKS, UnitreeG1
+from mushroom_loco.environments.tasks.unitree_go2 import GO2_TASKS, UnitreeGo2
 
 
 def environment_names() -> list[str]:
     """Every valid ``LocoEnv.make`` name. A class may list its own names with a classmethod
     ``registered_names()``; otherwise the A1 (and subclasses) give ``<class>.<task>.<control>``
     over ``A1_TASKS`` × ``CONTROL_MODES``, and any other class its bare name (``generate``'s defaults)."""
-    from mushroom_loco.environments.control import CONTROL_MODES
+    from mushroom_loco.environments.mdp.control import CONTROL_MODES
 
     names = []
     for class_name in ENVIRONMENTS.names():

@@ -15,8 +15,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from mushroom_loco.environments.tracking import ReferenceTracking
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.motion.tracking import ReferenceTracking
 
 ERRORS = (
     "body_pos_error",

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from mushroom_loco.environments.reference import ReferenceMotion
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.motion.reference import ReferenceMotion
 
 
 class TrackingEvaluator:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
 MIN_AIR_TIME = 0.03  # s a foot must have been off the ground for its next contact to be a touchdown
 

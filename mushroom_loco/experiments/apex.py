@@ -31,11 +31,11 @@ from mushroom_loco.algorithms.adversarial import (
 from mushroom_loco.algorithms.adversarial.batched import StateFeatures, StyleReward
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
-from mushroom_loco.environments.randomization import APEX_RANDOMIZATION
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.mdp.randomization import APEX_RANDOMIZATION
 from mushroom_loco.evaluation.tracking import TrackingEvaluator
-from mushroom_loco.experiments.options import HyperParameters
-from mushroom_loco.experiments.runner import ExperimentRunner, check_counts
+from mushroom_loco.experiments.common.options import HyperParameters
+from mushroom_loco.experiments.common.runner import ExperimentRunner, check_counts
 from mushroom_loco.registry import Registry
 
 
@@ -313,6 +313,6 @@ HYPER_PARAMETERS.expose(experiment)
 
 if __name__ == "__main__":
     # experiment_launcher's run_experiment, with a help line per option in --help
-    from mushroom_loco.cli.experiment_args import run_experiment
+    from mushroom_loco.experiments.common.command_line import run_experiment
 
     run_experiment(experiment)

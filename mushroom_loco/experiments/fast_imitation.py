@@ -29,13 +29,13 @@ from mushroom_loco.algorithms.adversarial.batched import StyleReward
 from mushroom_loco.algorithms.behavior_cloning import clone_behaviour
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
-from mushroom_loco.environments.observation import DEFAULT_PARTS
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.mdp.observation import DEFAULT_PARTS
 from mushroom_loco.evaluation.walking import WalkingEvaluator, gait_statistics
 from mushroom_loco.experiments.apex import OnPolicyTrainer
+from mushroom_loco.experiments.common.options import HyperParameters
+from mushroom_loco.experiments.common.runner import ExperimentRunner, check_counts, write_json
 from mushroom_loco.experiments.imitation import demonstrations_for
-from mushroom_loco.experiments.options import HyperParameters
-from mushroom_loco.experiments.runner import ExperimentRunner, check_counts, write_json
 
 # the state-only members of the GAIL family and AMP: their presets (adversarial.PRESETS)
 ALGORITHMS = {"GAILfO": False, "VAILfO": True, "AMP": False, "AMP_BCE": False}  # name -> variational
@@ -299,6 +299,6 @@ def _log(row: dict) -> str:
 HYPER_PARAMETERS.expose(experiment)
 
 if __name__ == "__main__":
-    from mushroom_loco.cli.experiment_args import run_experiment
+    from mushroom_loco.experiments.common.command_line import run_experiment
 
     run_experiment(experiment)

@@ -32,11 +32,16 @@ from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig
 from mushroom_loco.algorithms.vector_core import VectorCore, check_step_counts
 from mushroom_loco.datasets import load_dataset, save_dataset
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.goals import EIGHT_DIRECTIONS
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.mdp.goals import EIGHT_DIRECTIONS
 from mushroom_loco.evaluation.metrics import episode_metrics
-from mushroom_loco.experiments.options import HyperParameters
-from mushroom_loco.experiments.runner import ExperimentRunner, check_counts, read_last_metrics, read_metrics
+from mushroom_loco.experiments.common.options import HyperParameters
+from mushroom_loco.experiments.common.runner import (
+    ExperimentRunner,
+    check_counts,
+    read_last_metrics,
+    read_metrics,
+)
 from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate
 from mushroom_loco.registry import Registry
 
@@ -325,6 +330,6 @@ HYPER_PARAMETERS.expose(experiment)
 
 if __name__ == "__main__":
     # experiment_launcher's run_experiment, with a help line per option in --help
-    from mushroom_loco.cli.experiment_args import run_experiment
+    from mushroom_loco.experiments.common.command_line import run_experiment
 
     run_experiment(experiment)

@@ -21,11 +21,11 @@ import numpy as np
 from mushroom_loco.algorithms.adversarial import DiscriminatorConfig
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.evaluation.map_metrics import MapEvaluator
 from mushroom_loco.experiments.apex import Method, OnPolicyTrainer, discriminator_config, style_reward
-from mushroom_loco.experiments.options import HyperParameters
-from mushroom_loco.experiments.runner import ExperimentRunner, check_counts
+from mushroom_loco.experiments.common.options import HyperParameters
+from mushroom_loco.experiments.common.runner import ExperimentRunner, check_counts
 from mushroom_loco.registry import Registry
 from mushroom_loco.utils.files import atomic_path
 
@@ -84,7 +84,7 @@ def force_hook_of(condition):
     """The wrist-force hook of a test condition (None: no force); full force from the start."""
     if condition is None:
         return None
-    from mushroom_loco.environments.wrist_forces import WristForces
+    from mushroom_loco.environments.tasks.wrist_forces import WristForces
 
     mode, vector = condition
     return WristForces(vector, mode=mode, curriculum=None)
@@ -232,6 +232,6 @@ def _log(row: dict) -> str:
 HYPER_PARAMETERS.expose(experiment)
 
 if __name__ == "__main__":
-    from mushroom_loco.cli.experiment_args import run_experiment
+    from mushroom_loco.experiments.common.command_line import run_experiment
 
     run_experiment(experiment)

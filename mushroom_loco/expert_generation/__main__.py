@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 
 from mushroom_loco.datasets import load_dataset, save_dataset
-from mushroom_loco.environments.goals import EIGHT_DIRECTIONS
+from mushroom_loco.environments.mdp.goals import EIGHT_DIRECTIONS
+from mushroom_loco.environments.mdp.speed_ellipse import THESIS_SPEED_FRACTION
 from mushroom_loco.expert_generation.backends.registry import BACKENDS
 from mushroom_loco.expert_generation.gaits import GAITS
 from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate
-from mushroom_loco.expert_generation.speed_ellipse import THESIS_SPEED_FRACTION
 from mushroom_loco.expert_generation.stance_forces import STANCE_SOLVERS
 from mushroom_loco.registry import UnknownNameError
 from mushroom_loco.robots import ROBOTS
@@ -27,7 +27,7 @@ from mushroom_loco.robots import ROBOTS
 def parse_args(
     argv: list[str] | None, prog: str | None = None
 ) -> tuple[argparse.Namespace, GenerationConfig]:
-    from mushroom_loco.cli.common import HelpFormatter  # each option's default on its help line
+    from mushroom_loco.utils.command_line import HelpFormatter  # each option's default on its help line
 
     parser = argparse.ArgumentParser(prog=prog, description=__doc__, formatter_class=HelpFormatter)
     parser.add_argument("--out", type=Path, required=True, help="dataset file (.npz) to write")

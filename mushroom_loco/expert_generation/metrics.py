@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mushroom_loco.environments.state import StateLayout, as_index
+from mushroom_loco.kinematics.layout import StateLayout, as_index
 from mushroom_loco.robots.spec import FREE_NQ
 
 

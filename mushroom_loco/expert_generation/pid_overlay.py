@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mushroom_loco.expert_generation.speed_ellipse import THESIS_SPEED_ELLIPSE
+from mushroom_loco.environments.mdp.speed_ellipse import THESIS_SPEED_ELLIPSE
 
 
 @dataclass(frozen=True)

@@ -24,13 +24,13 @@ import numpy as np
 from tqdm import tqdm
 
 from mushroom_loco.datasets import TrajectoryDataset, augment_yaw, concatenate, resample, validate
-from mushroom_loco.environments.goals import EIGHT_DIRECTIONS, DirectionSpeedGoal
+from mushroom_loco.environments.mdp.goals import EIGHT_DIRECTIONS, DirectionSpeedGoal
+from mushroom_loco.environments.mdp.speed_ellipse import THESIS_SPEED_FRACTION
 from mushroom_loco.expert_generation.backends.registry import make_backend
 from mushroom_loco.expert_generation.controller import ControllerConfig, LocomotionController
 from mushroom_loco.expert_generation.gaits import get_gait
 from mushroom_loco.expert_generation.pid_overlay import PIDGains, PIDVelocityOverlay, ellipse_limit
 from mushroom_loco.expert_generation.robot_settings import get_expert_settings
-from mushroom_loco.expert_generation.speed_ellipse import THESIS_SPEED_FRACTION
 from mushroom_loco.robots import get_robot
 from mushroom_loco.rotations import quat_to_rpy
 

@@ -69,7 +69,7 @@ def report(folder: Path, out: Path, study: str, threshold: float, **overrides) -
 
 
 def main(argv: list[str] | None = None, prog: str | None = None) -> int:
-    from mushroom_loco.cli.common import HelpFormatter  # each option's default on its help line
+    from mushroom_loco.utils.command_line import HelpFormatter  # each option's default on its help line
 
     parser = argparse.ArgumentParser(prog=prog, description=__doc__, formatter_class=HelpFormatter)
     parser.add_argument("results", type=Path, help="results folder: every metrics.csv below it is read")

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.rendering import write_video
+from mushroom_loco.environments.core.rendering import write_video
 from mushroom_loco.utils.files import atomic_path
 
 

@@ -24,10 +24,10 @@ import mujoco
 import numpy as np
 
 from mushroom_loco.datasets import TrajectoryDataset
-from mushroom_loco.environments.multi_gait import MultiGaitReference
-from mushroom_loco.environments.state import StateLayout
-from mushroom_loco.environments.vector import BatchedLocoEnv
-from mushroom_loco.environments.view import StateView
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.motion.multi_gait import MultiGaitReference
+from mushroom_loco.kinematics.layout import StateLayout
+from mushroom_loco.kinematics.view import StateView
 from mushroom_loco.robots import get_robot
 from mushroom_loco.utils.files import atomic_path
 

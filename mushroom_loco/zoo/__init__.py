@@ -83,7 +83,7 @@ class ZooPolicy:
         return options
 
     def make_env(self, n_envs: int = 1, seed: int = 0, n_threads: int = 1):
-        from mushroom_loco.environments.vector import BatchedLocoEnv
+        from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
         return BatchedLocoEnv(
             self.entry.env_name, n_envs, seed=seed, n_threads=n_threads, **self.env_options()

@@ -86,7 +86,7 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
 
         clip = next(h.clip for h in hooks if getattr(h, "clip", None) is not None)
         card["expert_gait"] = gait_statistics(clip, reference_contacts(clip))
-    from mushroom_loco.experiments.runner import read_metrics
+    from mushroom_loco.experiments.common.runner import read_metrics
 
     best_row = read_metrics(run_dir)[best["epoch"] - 1]
     card["training"] = {

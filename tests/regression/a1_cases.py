@@ -105,7 +105,7 @@ def run_single(case: str, actions: np.ndarray) -> dict[str, np.ndarray]:
 def run_batched(case: str, actions: np.ndarray) -> dict[str, np.ndarray]:
     """The same for ``BatchedLocoEnv`` (worlds seeded seed + i): (T, N, ...) arrays after each
     step, with the observations of worlds reset after that step in ``reset_obs``."""
-    from mushroom_loco.environments.vector import BatchedLocoEnv
+    from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
     name, seed, _, _ = CASES[case]
     n = actions.shape[1]

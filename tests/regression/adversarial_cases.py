@@ -28,8 +28,7 @@ N_FITS = 3
 def point_mass_data(seed: int, n_episodes: int) -> list:
     """Transitions of a noisy PD expert on the point mass (mushroom-rl dataset)."""
     from mushroom_rl.core import Agent
-
-    from mushroom_loco.environments.point_mass import PointMass
+    from point_mass import PointMass
 
     env = PointMass(seed=seed)
     rng = np.random.default_rng(seed)
@@ -50,10 +49,10 @@ def point_mass_data(seed: int, n_episodes: int) -> list:
 def run_case(name: str, **disc_options) -> dict[str, np.ndarray]:
     """Fit ``name`` three times on fixed data; outputs after each fit."""
     from mushroom_rl.utils.dataset import parse_dataset
+    from point_mass import PointMass
 
     from mushroom_loco import algorithms
     from mushroom_loco.algorithms import Demonstrations, DiscriminatorConfig, PolicyOptimizerConfig
-    from mushroom_loco.environments.point_mass import PointMass
 
     torch.manual_seed(7)
     env = PointMass(seed=0)

@@ -18,7 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from mushroom_loco.experiments.runner import read_metrics  # noqa: E402
+from mushroom_loco.experiments.common.runner import read_metrics  # noqa: E402
 
 GO2_COLUMNS = ("vel_rms", "height_rms", "episode_length", "fall_rate", "forward_speed")
 A1_COLUMNS = (

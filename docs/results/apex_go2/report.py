@@ -16,7 +16,7 @@ import numpy as np
 
 from mushroom_loco.algorithms.ppo import BatchedPPO
 from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.plotting.__main__ import report
 from mushroom_loco.plotting.gait import gait_report
 from mushroom_loco.plotting.gait_pattern import contact_statistics, reference_contacts

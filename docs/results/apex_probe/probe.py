@@ -14,7 +14,7 @@ import torch
 
 from mushroom_loco.algorithms import BatchedPPO, OnPolicyRunner, PPOConfig
 from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
 
 def main() -> None:

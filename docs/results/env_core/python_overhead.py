@@ -1,6 +1,6 @@
 import time, numpy as np, mujoco, sys
 import mushroom_loco.environments as E
-mods = [m for m in ("mushroom_loco.environments.core", "mushroom_loco.environments.base") if m in sys.modules]
+mods = [m for m in ("mushroom_loco.environments.core.worlds", "mushroom_loco.environments.core.single") if m in sys.modules]
 for m in mods:
     if hasattr(sys.modules[m], "mujoco"):
         class Fake:

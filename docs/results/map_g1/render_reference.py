@@ -10,9 +10,9 @@ import sys
 
 import mujoco
 
-from mushroom_loco.environments.rendering import OffscreenRenderer, write_video
+from mushroom_loco.environments.core.rendering import OffscreenRenderer, write_video
 from mushroom_loco.robots import get_robot
-from mushroom_loco.robots.g1.reference import reference_clip
+from mushroom_loco.environments.motion.g1_clips import reference_clip
 
 
 def main(name: str, out: str, width: int = 480, height: int = 320) -> None:

@@ -21,7 +21,7 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from mushroom_loco.experiments.runner import read_metrics  # noqa: E402
+from mushroom_loco.experiments.common.runner import read_metrics  # noqa: E402
 
 TABLE_COLUMNS = (
     "episode_length",
@@ -103,7 +103,7 @@ class ZeroAction:
 
 def zero_action_row(n_envs: int = 16, n_steps: int = 300, seed: int = 200_000) -> dict:
     """MAP metrics of ``ZeroAction`` on UnitreeG1.walk without forces (RSI as in training)."""
-    from mushroom_loco.environments.vector import BatchedLocoEnv
+    from mushroom_loco.environments.core.batched import BatchedLocoEnv
     from mushroom_loco.evaluation.map_metrics import MapEvaluator
 
     env = BatchedLocoEnv("UnitreeG1.walk", n_envs, seed=seed, n_threads=1)

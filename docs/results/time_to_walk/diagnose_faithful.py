@@ -24,8 +24,8 @@ import numpy as np
 from mushroom_loco.algorithms.gail import AdversarialImitation
 from mushroom_loco.datasets import load_dataset
 from mushroom_loco.datasets.transitions import to_transitions
-from mushroom_loco.environments.base import LocoEnv
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.single import LocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.evaluation.separability import discriminator_scores, linear_probe, most_separating
 from mushroom_loco.zoo import load_policy
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from mushroom_loco.algorithms.gail import AdversarialImitation
 from mushroom_loco.datasets import load_dataset
-from mushroom_loco.environments.vector import BatchedLocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.evaluation.walking import WalkingEvaluator
 from mushroom_loco.plotting.gait import plot_foot_heights
 from mushroom_loco.robots import get_robot

@@ -31,7 +31,7 @@ class StateFeatures:
         self.core, self.group = core, group
 
     def __call__(self, qpos: np.ndarray, qvel: np.ndarray) -> np.ndarray:
-        from mushroom_loco.environments.view import StateView
+        from mushroom_loco.kinematics.view import StateView
 
         core = self.core
         view = StateView(

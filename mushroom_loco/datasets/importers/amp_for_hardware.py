@@ -57,8 +57,8 @@ from mushroom_loco.datasets.format import FORMAT_VERSION, DatasetError, Trajecto
 from mushroom_loco.datasets.importers.motion_math import central_velocity, continuous_quaternions
 from mushroom_loco.datasets.resampling import resample
 from mushroom_loco.datasets.validation import validate
-from mushroom_loco.environments.state import StateLayout
-from mushroom_loco.environments.view import StateView
+from mushroom_loco.kinematics.layout import StateLayout
+from mushroom_loco.kinematics.view import StateView
 from mushroom_loco.registry import UnknownNameError
 from mushroom_loco.robots import RobotSpec, get_robot
 from mushroom_loco.robots.spec import FREE_NQ

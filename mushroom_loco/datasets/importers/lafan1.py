@@ -39,8 +39,8 @@ from mushroom_loco.datasets.importers.amp_for_hardware import resolve_robot
 from mushroom_loco.datasets.importers.motion_math import central_velocity, continuous_quaternions
 from mushroom_loco.datasets.resampling import resample
 from mushroom_loco.datasets.validation import validate
-from mushroom_loco.environments.state import StateLayout
-from mushroom_loco.environments.view import StateView
+from mushroom_loco.kinematics.layout import StateLayout
+from mushroom_loco.kinematics.view import StateView
 from mushroom_loco.robots import RobotSpec
 from mushroom_loco.rotations import xyzw_to_wxyz
 

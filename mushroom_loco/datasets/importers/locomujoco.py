@@ -82,8 +82,8 @@ from mushroom_loco.datasets.importers.amp_for_hardware import resolve_robot
 from mushroom_loco.datasets.importers.motion_math import central_velocity, continuous_quaternions
 from mushroom_loco.datasets.resampling import resample
 from mushroom_loco.datasets.validation import validate
-from mushroom_loco.environments.state import StateLayout
-from mushroom_loco.environments.view import StateView
+from mushroom_loco.kinematics.layout import StateLayout
+from mushroom_loco.kinematics.view import StateView
 from mushroom_loco.robots import RobotSpec
 from mushroom_loco.robots.g1.spec import ARM_JOINTS, LEG_JOINTS, SIDES
 from mushroom_loco.rotations import xyzw_to_wxyz
@@ -93,7 +93,7 @@ GOAL_NAMES = (
     "cos_direction",
     "sin_direction",
     "speed",
-)  # mushroom_loco.environments.goals.DirectionSpeedGoal
+)  # mushroom_loco.environments.mdp.goals.DirectionSpeedGoal
 RATE_TOLERANCE = 0.1  # |best-fit dq / (Δq · source_frequency) - 1|; measured 1e-14 on walk_straight.npz
 GROUND_TOLERANCE = 0.02  # m: median height of the lowest foot centre above the foot radius
 MAX_HEIGHT_SHIFT = 0.1  # m: G1 root shift that puts the lowest sole on the floor; measured +0.030

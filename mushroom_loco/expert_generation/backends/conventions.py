@@ -25,7 +25,7 @@ from types import ModuleType
 
 import numpy as np
 
-from mushroom_loco.environments.state import StateLayout, as_index
+from mushroom_loco.kinematics.layout import StateLayout, as_index
 from mushroom_loco.robots import RobotSpec
 from mushroom_loco.rotations import quat_conjugate, quat_multiply, quat_to_matrix, wxyz_to_xyzw, xyzw_to_wxyz
 

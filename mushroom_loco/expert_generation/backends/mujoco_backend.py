@@ -5,10 +5,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from mushroom_loco.environments.control import TorqueControl
-from mushroom_loco.environments.model import build_model
-from mushroom_loco.environments.state import StateLayout, as_index
+from mushroom_loco.environments.core.model import build_model
+from mushroom_loco.environments.mdp.control import TorqueControl
 from mushroom_loco.expert_generation.state import RobotState, SimulatorBackend
+from mushroom_loco.kinematics.layout import StateLayout, as_index
 from mushroom_loco.robots import RobotSpec
 from mushroom_loco.rotations import quat_multiply, quat_to_matrix, yaw_quaternion
 

@@ -1,0 +1,456 @@
+"""``LocoWorlds``: the one implementation of reset and step, for N worlds on (N, ...) arrays.
+
+``LocoEnv`` is its N = 1 case (mushroom-rl's single-env semantics) and ``BatchedLocoEnv`` its
+N-world face (mushroom-rl 2.0's ``reset_all`` / ``step_all`` with masks). Everything a world
+carries between steps is explicit per-world state here: episode step, goal, the last two
+actions, phase, per-term episode sums, its own random generator and, when a randomizer asks
+for it, its own ``MjModel``.
+
+A step of the worlds in ``mask``: actions are checked and recorded; the control mode sets
+``ctrl`` once (actuator path) or computes torques before each physics substep (``per_substep``);
+physics runs on ``n_threads`` threads (``mj_step`` releases the GIL); each world's episode step
+advances; ``after_step`` hooks run; the fall check (and any further ``terminations``), reward
+terms and groups are evaluated on a ``StateView``; ``on_interval`` hooks fire in each world whose
+own episode clock reaches their interval; then the observation groups are computed.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections import deque
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field, replace
+
+import mujoco
+import numpy as np
+
+from mushroom_loco.environments.core.model import build_model
+from mushroom_loco.environments.mdp.control import ControlMode
+from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
+from mushroom_loco.environments.mdp.hooks import Hook, TrainingProgress
+from mushroom_loco.environments.mdp.initial_state import DefaultPose, InitialState
+from mushroom_loco.environments.mdp.observation import DEFAULT_PARTS, Observation, observation_sizes
+from mushroom_loco.environments.mdp.rewards import Reward, RewardContext, velocity_tracking_metric
+from mushroom_loco.environments.mdp.termination import FallCheck, FallLimits
+from mushroom_loco.kinematics.layout import StateLayout, as_index
+from mushroom_loco.kinematics.view import LayoutSlices, StateView
+from mushroom_loco.robots import RobotSpec
+
+
+def _model_arrays(model: mujoco.MjModel) -> tuple[str, ...]:
+    return tuple(
+        name
+        for name in dir(model)
+        if not name.startswith("_") and isinstance(getattr(model, name), np.ndarray)
+    )
+
+
+def _model_changes(base: mujoco.MjModel, model: mujoco.MjModel) -> dict[str, np.ndarray]:
+    """The array fields of ``model`` that differ from ``base`` (a randomized world's model)."""
+    return {
+        name: getattr(model, name).copy()
+        for name in _model_arrays(base)
+        if not np.array_equal(getattr(model, name), getattr(base, name))
+    }
+
+
+class ActionError(ValueError):
+    """An action of the wrong shape or with NaN/inf entries."""
+
+
+@dataclass
+class WorldPieces:
+    """What a study composes a robot env from (all but the robot are swappable objects).
+
+    ``observations`` maps group names to term names; "policy" is the observation the env
+    returns, other groups (e.g. "critic", "discriminator") come in ``info["obs_<group>"]``.
+    """
+
+    robot: RobotSpec
+    control: ControlMode
+    goal: DirectionSpeedGoal
+    fall_limits: FallLimits
+    initial_state: object | None = None
+    reward: Reward | None = None
+    observations: dict[str, tuple[str, ...]] = field(default_factory=lambda: {"policy": DEFAULT_PARTS})
+    observation_noise: dict[str, dict[str, float]] = field(default_factory=dict)
+    hooks: tuple[Hook, ...] = ()
+    contact_model: str = "fast"
+    observation_scales: dict[str, dict[str, float]] = field(default_factory=dict)
+    fall_contact_bodies: tuple[str, ...] = ()  # a contact of these bodies with the floor is a fall
+    # absorbing conditions besides the fall, each (N,) bool of the step's view (e.g. a pose error)
+    terminations: tuple[Callable[[StateView], np.ndarray], ...] = ()
+
+
+class LocoWorlds:
+    """N worlds of one robot task.
+
+    Args:
+        pieces (WorldPieces): robot, control, goal, fall limits, initial state, reward, observation
+            groups, hooks, contact model;
+        n_worlds (int, 1): N;
+        timestep (float, 0.001): physics step in s;
+        n_substeps (int, 10): physics steps per control step;
+        horizon (int, 1000): control steps until a time-out;
+        seed (int, None): world i draws from ``np.random.default_rng(seed + i)``;
+        n_threads (int, 2): threads stepping physics (worlds are dealt round-robin to them).
+    """
+
+    def __init__(
+        self,
+        pieces: WorldPieces,
+        n_worlds: int = 1,
+        timestep: float = 0.001,
+        n_substeps: int = 10,
+        horizon: int = 1000,
+        seed: int | None = None,
+        n_threads: int = 2,
+    ) -> None:
+        if n_substeps < 1 or not timestep > 0:
+            raise ValueError(f"need n_substeps >= 1 and timestep > 0, got {n_substeps}, {timestep}")
+        if n_worlds < 1 or n_threads < 1:
+            raise ValueError(f"need n_worlds >= 1 and n_threads >= 1, got {n_worlds} and {n_threads}")
+        if "policy" not in pieces.observations:
+            raise ValueError(f"observation groups need a 'policy' group, got {list(pieces.observations)}")
+        self.pieces = pieces
+        self.robot, self.control, self.goal_space = pieces.robot, pieces.control, pieces.goal
+        self.reward = pieces.reward if pieces.reward is not None else Reward()
+        self.hooks = tuple(pieces.hooks)
+        self.n_worlds, self.n_substeps, self.horizon = n_worlds, n_substeps, horizon
+        self.dt = timestep * n_substeps
+        self.progress = TrainingProgress()
+
+        self.model = build_model(self.robot, self.control, timestep, pieces.contact_model)
+        self.models = [self.model] * n_worlds
+        self.datas = [mujoco.MjData(self.model) for _ in range(n_worlds)]
+        self.layout = StateLayout.from_model(self.model, self.robot)
+        self._idx = LayoutSlices.of(self.layout)
+        self.fall_check = FallCheck(self.layout, pieces.fall_limits)
+        self.initial_state = pieces.initial_state or DefaultPose(self.robot.default_qpos, self.model.nv)
+        sizes = observation_sizes(self.robot, self.goal_space.dim)
+        for hook in self.hooks:  # e.g. the number of reference frames a tracking hook publishes
+            sizes = replace(sizes, **hook.observation_sizes())
+        self.observations = {
+            group: Observation(
+                sizes, tuple(parts), pieces.observation_noise.get(group), pieces.observation_scales.get(group)
+            )
+            for group, parts in pieces.observations.items()
+        }
+        unknown = (set(pieces.observation_noise) | set(pieces.observation_scales)) - set(self.observations)
+        if unknown:
+            raise ValueError(f"observation noise or scales for unknown groups {sorted(unknown)}")
+        self.observation = self.observations["policy"]
+
+        n, n_act = n_worlds, self.robot.n_joints
+        self.qpos = np.zeros((n, self.model.nq))
+        self.qvel = np.zeros((n, self.model.nv))
+        self.goal = np.tile(self.goal_space.goals[0], (n, 1))
+        self.target_velocity = self.goal_space.target_velocity(self.goal)
+        self.action = np.zeros((n, n_act))
+        self.previous_action = np.zeros((n, n_act))
+        self.episode_step = np.zeros(n, dtype=int)
+        self.phase = np.zeros(n)
+        self.episode_sums = {name: np.zeros(n) for name in self.reward.weights}
+        # weighted per-term sums of episodes that ended in a fall or a time-out, oldest first
+        self.finished_episodes: deque[dict[str, float]] = deque(maxlen=10_000)
+        self.rngs = [np.random.default_rng(None if seed is None else seed + i) for i in range(n)]
+        self._ctrl = np.zeros((n, self.model.nu))
+        self._action_shape = (n_act,)
+        self._base_vel_xy = as_index(self.layout.base_lin_vel[:2])
+        self._z = int(self.layout.base_pos[2])
+        self._all_ids = np.arange(n)
+        self._all_active = np.ones(n, dtype=bool)
+        self._interval_steps = [self._steps_of(hook.interval) for hook in self.hooks]
+        self._heading_goal = getattr(self.goal_space, "frame", "world") == "heading"
+        self._has_prior = hasattr(self.control, "prior_weight")
+        self._fall_geoms = self._geoms_of(pieces.fall_contact_bodies) if pieces.fall_contact_bodies else None
+        self._floor = self.model.geom("floor").id if self._fall_geoms is not None else -1
+        self._view: StateView | None = None
+        self.terminations = tuple(pieces.terminations)
+        # what hooks publish for observation terms, rewards and terminations (by name, filled in bind)
+        self.hook_state: dict[str, object] = {}
+
+        self.control.bind(n)
+        self.reward.bind(n, len(self.robot.foot_geoms))
+        for hook in self.hooks:
+            hook.bind(self)
+        n_threads = min(n_threads, n)
+        self._chunks = [np.arange(i, n, n_threads) for i in range(n_threads)]
+        self._chunk_lists = [chunk.tolist() for chunk in self._chunks]  # cheaper to loop over
+        # the calling thread steps the first chunk itself; the pool's threads step the others
+        self._n_pool_threads = n_threads - 1
+        self._pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
+
+    # snapshots (exact resume) ------------------------------------------------------------------
+    def __getstate__(self) -> dict:
+        """Everything the worlds carry, compactly, so that a pickled env continues bit for bit:
+        each world's MuJoCo integration state (``mjSTATE_INTEGRATION``: time, qpos, qvel, act,
+        warm start, controls, applied forces, ...), each world's model as its differences from the
+        shared one, and all per-world Python state (generators, goals, hooks); no thread pool."""
+        state = self.__dict__.copy()
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        states = []
+        for model, data in zip(self.models, self.datas):
+            vector = np.empty(mujoco.mj_stateSize(model, spec))
+            mujoco.mj_getState(model, data, vector, spec)
+            states.append(vector)
+        state["datas"] = states
+        shared = self.models[0] is self.model
+        state["models"] = None if shared else [_model_changes(self.model, m) for m in self.models]
+        state["_pool"] = None
+        state["_view"] = None
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        state.setdefault("terminations", ())  # snapshots written before terminations and hook state
+        state.setdefault("hook_state", {})
+        self.__dict__.update(state)
+        if state["models"] is None:
+            self.models = [self.model] * self.n_worlds
+        else:
+            self.models = []
+            for changes in state["models"]:
+                model = copy.copy(self.model)
+                for name, value in changes.items():
+                    getattr(model, name)[...] = value
+                self.models.append(model)
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        self.datas = []
+        for model, vector in zip(self.models, state["datas"]):
+            data = mujoco.MjData(model)
+            mujoco.mj_setState(model, data, vector, spec)
+            mujoco.mj_forward(model, data)  # derived quantities; the next step recomputes them anyway
+            self.datas.append(data)
+        self._pool = ThreadPoolExecutor(self._n_pool_threads) if self._n_pool_threads > 0 else None
+
+    # mushroom-rl 2.0 vectorized interface ---------------------------------------------------
+    def reset_all(self, mask: np.ndarray | None = None, states: list | None = None) -> np.ndarray:
+        """Start new episodes in the worlds of ``mask`` (all by default) from ``states`` (one
+        ``InitialState`` or None per reset world) or from draws; returns all policy observations."""
+        ids = np.arange(self.n_worlds) if mask is None else np.flatnonzero(mask)
+        if states is not None and len(states) != len(ids):
+            raise ValueError(f"got {len(states)} start states for {len(ids)} worlds to reset")
+        self._zero_episode_sums(ids)
+        for k, i in enumerate(ids):
+            state = self.draw_episode_start(self.rngs[i], None if states is None else states[k])
+            data = self.datas[i]
+            mujoco.mj_resetData(self.models[i], data)
+            data.qpos[:] = state.qpos
+            data.qvel[:] = state.qvel
+            mujoco.mj_forward(self.models[i], data)
+            self.qpos[i], self.qvel[i], self.goal[i] = data.qpos, data.qvel, state.goal
+        self.target_velocity[ids] = self.goal_space.target_velocity(self.goal[ids])
+        self.action[ids] = 0.0
+        self.previous_action[ids] = 0.0
+        self.episode_step[ids] = 0
+        self.phase[ids] = 0.0
+        self.reward.reset(ids)
+        for hook in self.hooks:
+            hook.on_reset(self, ids)
+        return self.observation(self.view())
+
+    def step_all(self, actions: np.ndarray, mask: np.ndarray | None = None) -> tuple:
+        """Step the worlds of ``mask`` (all by default) with ``actions`` (N, n_act).
+
+        Returns (obs (N, d), reward (N,), absorbing (N,), info of (N, ...) arrays). ``absorbing``
+        is a fall or one of the pieces' ``terminations`` (e.g. a pose error), never a time-out:
+        ``info["timeout"]`` marks worlds whose episode reached the horizon. Rows of worlds outside
+        ``mask`` repeat their state with absorbing and timeout False.
+        """
+        actions = self.check_action(actions)
+        if actions.shape[0] != self.n_worlds:
+            raise ActionError(
+                f"expected actions of shape ({self.n_worlds}, {actions.shape[-1]}), got {actions.shape}"
+            )
+        return self.step_checked(actions, mask)
+
+    def step_checked(self, actions: np.ndarray, mask: np.ndarray | None = None) -> tuple:
+        """``step_all`` for actions already validated by ``check_action`` (the single env's path)."""
+        if mask is None:  # all worlds: slices and cached index arrays, no fancy indexing
+            active, ids, sel = self._all_active, self._all_ids, slice(None)
+        else:
+            active = np.asarray(mask, dtype=bool)
+            ids = sel = np.flatnonzero(active)
+        self.previous_action[sel] = self.action[sel]
+        self.action[sel] = actions[sel]
+        if self._has_prior:
+            self.control.prior_weight = self.progress.action_prior_weight
+        if self.control.per_substep:
+            self.control.begin_step(actions[sel], sel)
+        else:
+            self._ctrl[:] = self.control.ctrl(actions)
+            self.control.update_models(self.models, sel)
+        self._run_physics(active if mask is not None else None)
+        self.episode_step[sel] += 1
+        for hook in self.hooks:
+            hook.after_step(self, ids)
+
+        view = self.view()
+        absorbing = self.fall_check.check(self.qpos[:, self._z], view.rpy)
+        if self._fall_geoms is not None:
+            absorbing |= self._floor_contacts()
+        for termination in self.terminations:
+            absorbing |= termination(view)
+        if mask is not None:
+            absorbing &= active
+        base_velocity = self.qvel[:, self._base_vel_xy]
+        if self._heading_goal:  # commands in the yaw-aligned frame (velocity commands)
+            base_velocity = view.to_heading(self.qvel[:, self._idx.lin_vel])[:, :2]
+        info = {"tracking_reward": velocity_tracking_metric(self.target_velocity, base_velocity)}
+        reward = np.zeros(self.n_worlds)
+        if self.reward.weights:
+            ctx = RewardContext(
+                view, absorbing, base_velocity, self.target_velocity, self._torques(), self.dt, active
+            )
+            reward, groups, terms = self.reward(ctx)
+            info.update({f"reward_{name}": value for name, value in terms.items()})
+            info.update({f"reward_group_{name}": value for name, value in groups.items()})
+            for name, value in terms.items():
+                self.episode_sums[name][sel] += self.reward.weights[name] * value[sel]
+        info["timeout"] = self.episode_step >= self.horizon
+        if mask is not None:
+            info["timeout"] &= active
+        if self.episode_sums:  # log the per-term sums of episodes that end here (fall or time-out)
+            for i in np.flatnonzero(absorbing | info["timeout"]):
+                self.finished_episodes.append({name: float(s[i]) for name, s in self.episode_sums.items()})
+
+        for hook, every in zip(self.hooks, self._interval_steps):
+            if every:
+                due = ids[self.episode_step[ids] % every == 0]
+                if len(due):
+                    hook.on_interval(self, due)
+        view = self.view() if self._view is None else view
+        stepped = None if mask is None else active  # noise only for the worlds that stepped
+        obs = self.observation(view, self.rngs, stepped)
+        for group, observation in self.observations.items():
+            if group != "policy":
+                info[f"obs_{group}"] = observation(view, self.rngs, stepped)
+        return obs, reward, absorbing, info
+
+    # pieces and helpers ----------------------------------------------------------------------
+    def draw_episode_start(self, rng: np.random.Generator, state: InitialState | None = None) -> InitialState:
+        """``state`` or a draw of the initial-state distribution, with a goal (the state's own,
+        else drawn from the goal space). All randomness comes from ``rng``."""
+        if state is None:
+            state = self.initial_state.sample(rng, self.layout)
+        goal = np.asarray(state.goal, dtype=float) if state.goal is not None else self.goal_space.sample(rng)
+        return InitialState(state.qpos, state.qvel, goal)
+
+    def check_action(self, action: np.ndarray) -> np.ndarray:
+        """The action as float array of the action shape (leading batch dims allowed), or ActionError."""
+        action = np.asarray(action, dtype=float)
+        if action.shape[-1:] != self._action_shape or action.ndim > 2:
+            raise ActionError(f"expected an action of shape {self._action_shape}, got {action.shape}")
+        if not np.isfinite(action).all():
+            raise ActionError(f"action has NaN or inf entries: {action}")
+        return action
+
+    def view(self) -> StateView:
+        """The live ``StateView`` of all worlds (rebuilt after a step or a ``refresh``). Its
+        kinematics use the base model: per-world parameters (masses, CoM, friction, gains) move no body."""
+        self._view = StateView(
+            self.layout,
+            self.robot,
+            self.model,
+            self.qpos,
+            self.qvel,
+            self.goal,
+            self.action,
+            self.previous_action,
+            self.phase,
+            self.datas,
+            idx=self._idx,
+            hook_state=self.hook_state,
+        )
+        return self._view
+
+    def refresh(self, ids: np.ndarray) -> None:
+        """Re-read qpos/qvel of worlds ``ids`` after a hook edited their ``MjData``."""
+        for i in ids:
+            mujoco.mj_forward(self.models[i], self.datas[i])
+            self.qpos[i], self.qvel[i] = self.datas[i].qpos, self.datas[i].qvel
+        self._view = None
+
+    def set_goal(self, ids: np.ndarray, goals: np.ndarray) -> None:
+        """New goals / commands for worlds ``ids`` (e.g. resampled on an interval)."""
+        self.goal[ids] = goals
+        self.target_velocity[ids] = self.goal_space.target_velocity(self.goal[ids])
+        self._view = None
+
+    def own_models(self) -> None:
+        """Give every world its own copy of the model (per-world masses, friction, gains)."""
+        if self.models[0] is self.model:
+            self.models = [copy.copy(self.model) for _ in range(self.n_worlds)]
+
+    def seed(self, seed: int | None) -> None:
+        self.rngs = [np.random.default_rng(None if seed is None else seed + i) for i in range(self.n_worlds)]
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+
+    def _steps_of(self, interval: float | None) -> int:
+        if interval is None:
+            return 0
+        steps = int(round(interval / self.dt))
+        if steps < 1:
+            raise ValueError(f"a hook interval of {interval} s is shorter than the control step {self.dt} s")
+        return steps
+
+    def _zero_episode_sums(self, ids: np.ndarray) -> None:
+        for sums in self.episode_sums.values():
+            sums[ids] = 0.0
+
+    def _geoms_of(self, bodies: tuple[str, ...]) -> np.ndarray:
+        """Boolean mask over geoms: those attached to ``bodies``."""
+        ids = [self.model.body(name).id for name in bodies]
+        return np.isin(self.model.geom_bodyid, ids)
+
+    def _floor_contacts(self) -> np.ndarray:
+        """(N,) whether a geom of the fall bodies touches the floor."""
+        out = np.zeros(self.n_worlds, dtype=bool)
+        floor, fall = self._floor, self._fall_geoms
+        for i, data in enumerate(self.datas):
+            n = data.ncon
+            if n:
+                g1, g2 = data.contact.geom1[:n], data.contact.geom2[:n]
+                out[i] = bool((fall[g2] & (g1 == floor)).any() or (fall[g1] & (g2 == floor)).any())
+        return out
+
+    def _torques(self) -> np.ndarray:
+        return np.array([data.actuator_force for data in self.datas])
+
+    def _run_physics(self, active: np.ndarray | None) -> None:
+        chunks = self._chunk_lists if active is None else [chunk[active[chunk]] for chunk in self._chunks]
+        step = self._step_substep_law if self.control.per_substep else self._step_actuators
+        others = [] if self._pool is None else [self._pool.submit(step, c) for c in chunks[1:] if len(c)]
+        step(chunks[0])
+        for future in others:
+            future.result()
+
+    def _step_actuators(self, ids: np.ndarray) -> None:
+        n = self.n_substeps
+        for i in ids:
+            data = self.datas[i]
+            data.ctrl[:] = self._ctrl[i]
+            mujoco.mj_step(self.models[i], data, nstep=n)
+            self.qpos[i] = data.qpos
+            self.qvel[i] = data.qvel
+
+    def _step_substep_law(self, ids: np.ndarray) -> None:
+        datas = [self.datas[i] for i in ids]
+        models = [self.models[i] for i in ids]
+        joint_pos, joint_vel = self._idx.joint_pos, self._idx.joint_vel
+        for _ in range(self.n_substeps):
+            q = np.array([data.qpos[joint_pos] for data in datas])
+            qd = np.array([data.qvel[joint_vel] for data in datas])
+            time = np.array([data.time for data in datas])
+            torques = self.control.substep_torques(ids, q, qd, time)
+            for model, data, tau in zip(models, datas, torques):
+                data.ctrl[:] = tau
+                mujoco.mj_step(model, data)
+        for i, data in zip(ids, datas):
+            self.qpos[i] = data.qpos
+            self.qvel[i] = data.qvel

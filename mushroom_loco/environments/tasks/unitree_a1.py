@@ -1,0 +1,131 @@
+"""Unitree A1 as in the thesis (seed 002, chapter 4): 1 kHz physics, 100 Hz control, torque
+(±34 N·m) or PD position control (kp 100), the walking-direction goal, fall check at 16° roll,
+11° pitch or a trunk below 0.19 m, horizon 1000, γ 0.99.
+
+Tasks: ``straight`` (forward at 0.51 m/s), ``8dir`` (the eight compass directions at 85 % of
+the speed ellipse, start yaw 0) and ``8dir_any_yaw`` (the same, start yaw uniform in (−π, π]).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from mushroom_loco.environments.core.registry import UnknownEnvironmentError, register_environment
+from mushroom_loco.environments.core.single import LocoEnv
+from mushroom_loco.environments.mdp.control import CONTROL_MODES, make_control
+from mushroom_loco.environments.mdp.foot_forces import ContactForceWindow
+from mushroom_loco.environments.mdp.goals import EIGHT_DIRECTIONS, DirectionSpeedGoal
+from mushroom_loco.environments.mdp.initial_state import DatasetStates, DefaultPose
+from mushroom_loco.environments.mdp.observation import DEFAULT_PARTS
+from mushroom_loco.environments.mdp.rewards import Reward
+from mushroom_loco.environments.mdp.termination import FallLimits
+from mushroom_loco.registry import Registry
+from mushroom_loco.robots import get_robot
+
+THESIS_FALL_LIMITS = FallLimits(max_roll=0.2793, max_pitch=0.192, min_base_height=0.19)
+"""The thesis's fall check (seed 002, 4.3), as its code runs it: LocoMuJoCo 0.4's UnitreeA1
+``_has_fallen`` ends an episode when |trunk_list| > 0.2793 rad (16°), |trunk_tilt| > 0.192 rad
+(11°) or ``trunk_tz < -0.24``. ``trunk_tz`` is a slide joint whose zero puts the trunk at 0.43 m,
+so the thesis text's "−0.24" is an absolute trunk height of 0.19 m, not a drop of 0.24 m (which
+let a robot lying on its belly, trunk at ~0.12 m, live for a whole episode). Standing: 0.27 m."""
+
+
+@dataclass(frozen=True)
+class WalkTask:
+    directions: tuple[float, ...]
+    random_yaw: bool
+
+
+A1_TASKS: Registry[WalkTask] = Registry("UnitreeA1 task", error=UnknownEnvironmentError)
+A1_TASKS.register("straight", WalkTask(directions=(0.0,), random_yaw=False))
+A1_TASKS.register("8dir", WalkTask(directions=EIGHT_DIRECTIONS, random_yaw=False))
+A1_TASKS.register("8dir_any_yaw", WalkTask(directions=EIGHT_DIRECTIONS, random_yaw=True))
+
+
+@register_environment
+class UnitreeA1(LocoEnv):
+    """The thesis's A1 environment.
+
+    Args:
+        task (str, "straight"): one of ``A1_TASKS``;
+        control (str, "torque"): "torque" or "position";
+        dataset (TrajectoryDataset, None): demonstrations to start episodes from (first 45 %
+            of a random trajectory, their goal included); None starts at the default pose;
+        init_fraction (float, 0.45): fraction of each trajectory start states are drawn from;
+        reward (dict, None): weights of environment reward terms (none by default);
+        fall_limits (FallLimits, THESIS_FALL_LIMITS): when an episode ends in a fall;
+        reference (TrajectoryDataset, None): MPC demonstrations to track (APEX-style motion imitation,
+            ``a1_reference``): loopable gait cycles of each trajectory as reference clips, reference
+            state initialization from them, the phase observed, and the reward groups "imitation"
+            (joint angles, feet, orientation) and "task" (velocity); replaces ``dataset`` starts;
+        foot_forces (bool, False): append the thesis code's 12 foot-force features to the policy
+            observation (49-D; ``foot_forces.ContactForceWindow``); the 37-D thesis observation stays
+            available as the group "disc" (what its discriminator and dataset rows see);
+        **kwargs: passed to ``LocoEnv`` (horizon, gamma, seed, n_substeps, timestep, contact_model
+            ("fast" or "thesis": the thesis model's elliptic cone, impratio 100, Euler, soft feet), ...).
+    """
+
+    def __init__(
+        self,
+        task: str = "straight",
+        control: str = "torque",
+        dataset=None,
+        init_fraction: float = 0.45,
+        reward: dict[str, float] | None = None,
+        fall_limits: FallLimits = THESIS_FALL_LIMITS,
+        foot_forces: bool = False,
+        reference=None,
+        **kwargs,
+    ) -> None:
+        robot = get_robot("a1")
+        walk = A1_TASKS.get(task)
+        if control not in CONTROL_MODES:
+            raise UnknownEnvironmentError(
+                f"unknown control mode {control!r} for UnitreeA1; "
+                f"expected one of: {', '.join(sorted(CONTROL_MODES))}"
+            )
+        if dataset is not None:
+            if dataset.robot != robot.name:
+                raise ValueError(f"dataset is for robot {dataset.robot!r}, UnitreeA1 needs 'a1'")
+            initial_state = DatasetStates(dataset, fraction=init_fraction, random_yaw=walk.random_yaw)
+        else:
+            initial_state = DefaultPose(robot.default_qpos, robot.nv, random_yaw=walk.random_yaw)
+        self.task = task
+        self.reference = None
+        env_reward = Reward(reward)
+        if reference is not None:
+            from mushroom_loco.environments.tasks.a1_reference import imitation_reward_groups, reference_hook
+
+            if reward is not None or "observation_parts" in kwargs:
+                raise ValueError(
+                    "reference sets the rewards and the observation; "
+                    "pass neither reward nor observation_parts"
+                )
+            self.reference = reference_hook(reference)
+            kwargs["hooks"] = (*kwargs.get("hooks", ()), self.reference)
+            kwargs["observation_parts"] = DEFAULT_PARTS + ("phase",)
+            env_reward = Reward(groups=imitation_reward_groups(self.reference))
+        if foot_forces:
+            if "observation_parts" in kwargs:
+                raise ValueError("pass either foot_forces=True or observation_parts, not both")
+            kwargs["observation_parts"] = DEFAULT_PARTS + ("foot_forces_window",)
+            kwargs["observation_groups"] = {"disc": DEFAULT_PARTS, **(kwargs.get("observation_groups") or {})}
+            kwargs["hooks"] = (*kwargs.get("hooks", ()), ContactForceWindow())
+        super().__init__(
+            robot=robot,
+            control=make_control(control, robot),
+            goal=DirectionSpeedGoal(walk.directions),
+            fall_limits=fall_limits,
+            initial_state=initial_state,
+            reward=env_reward,
+            **kwargs,
+        )
+
+    @classmethod
+    def generate(cls, task: str = "straight", control: str = "torque", *args, **kwargs) -> UnitreeA1:
+        if args:
+            raise UnknownEnvironmentError(
+                f"expected a name 'UnitreeA1.<task>.<control>' (tasks: {', '.join(A1_TASKS.names())}; "
+                f"controls: {', '.join(sorted(CONTROL_MODES))}), got extra parts {args}"
+            )
+        return cls(task, control, **kwargs)
