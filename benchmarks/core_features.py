@@ -50,7 +50,7 @@ def single_steps_per_s(env_name: str, n_steps: int, **kwargs) -> float:
 def batched_steps_per_s(env_name: str, n_envs: int, n_steps: int, **kwargs) -> float:
     env = BatchedLocoEnv(env_name, n_envs, seed=0, **kwargs)
     n_batches = max(10, n_steps // n_envs)
-    actions = _actions(env.env, (n_batches, n_envs, env.env.robot.n_joints))
+    actions = _actions(env.env, (n_batches, n_envs, env.robot.n_joints))
     env.reset()
     t0 = time.perf_counter()
     for action in actions:

@@ -67,7 +67,7 @@ def single_loops(env_name: str) -> dict[str, Callable[[int], float]]:
 def vector_loops(env_name: str, n_envs: int, n_threads: int) -> dict[str, Callable[[int], float]]:
     batched = BatchedLocoEnv(env_name, n_envs, seed=0, n_threads=n_threads)
     vector = LocoVectorEnv(env_name, n_envs, seed=0, n_threads=n_threads)
-    actions = np.tile(stand(batched.env), (n_envs, 1))
+    actions = np.tile(stand(batched), (n_envs, 1))
 
     def run_batched(n: int) -> float:
         batched.reset()

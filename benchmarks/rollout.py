@@ -60,7 +60,7 @@ def vector_steps_per_s(
     n_envs: int, n_steps: int, n_threads: int = 2, env_name: str = ENV, **env_kwargs
 ) -> float:
     env = BatchedLocoEnv(env_name, n_envs, seed=0, n_threads=n_threads, **env_kwargs)
-    core = VectorCore(policy_agent(env.env), env)
+    core = VectorCore(policy_agent(env), env)
     n_steps = max(n_steps, 50 * n_envs)
     t0 = time.perf_counter()
     core.learn(n_steps=n_steps, n_steps_per_fit=n_steps, quiet=True)

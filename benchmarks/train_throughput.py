@@ -31,7 +31,7 @@ def make_runner(n_envs: int, steps_per_env: int, threads: int) -> OnPolicyRunner
     agent = BatchedPPO(
         env.info,
         PPOConfig(reward_group_weights=(0.5, 0.5)),
-        critic_obs_dim=env.core.observations["critic"].dim,
+        critic_obs_dim=env.observations["critic"].dim,
         seed=0,
     )
     schedule = ActionPriorSchedule(total_iterations=1000)
@@ -40,7 +40,7 @@ def make_runner(n_envs: int, steps_per_env: int, threads: int) -> OnPolicyRunner
 
 def env_only_rate(runner: OnPolicyRunner, n_steps: int) -> float:
     env = runner.env
-    actions = np.zeros((env.n_envs, env.info.action_space.shape[0]))
+    actions = np.zeros((env.n_worlds, env.info.action_space.shape[0]))
     env.reset()
     start = time.perf_counter()
     for _ in range(n_steps):
@@ -48,7 +48,7 @@ def env_only_rate(runner: OnPolicyRunner, n_steps: int) -> float:
         done = absorbing | info["timeout"]
         if done.any():
             env.reset(done)
-    return n_steps * env.n_envs / (time.perf_counter() - start)
+    return n_steps * env.n_worlds / (time.perf_counter() - start)
 
 
 def rollout_rate(runner: OnPolicyRunner, n_iterations: int) -> float:
@@ -62,7 +62,7 @@ def rollout_rate(runner: OnPolicyRunner, n_iterations: int) -> float:
         elapsed = time.perf_counter() - start
     finally:
         agent.update = update
-    return n_iterations * runner.n_steps * runner.n_envs / elapsed
+    return n_iterations * runner.n_steps * runner.n_worlds / elapsed
 
 
 def training_rate(runner: OnPolicyRunner, n_iterations: int) -> tuple[float, float]:
@@ -70,7 +70,7 @@ def training_rate(runner: OnPolicyRunner, n_iterations: int) -> tuple[float, flo
     logs = runner.learn(n_iterations)
     elapsed = time.perf_counter() - start
     update_share = sum(log["learn_time"] for log in logs) / elapsed
-    return n_iterations * runner.n_steps * runner.n_envs / elapsed, update_share
+    return n_iterations * runner.n_steps * runner.n_worlds / elapsed, update_share
 
 
 def main() -> None:

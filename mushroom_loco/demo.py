@@ -76,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
             n_steps_per_epoch=args.steps_per_epoch,
             n_steps_per_fit=1000,
             n_eval_episodes=4,
-            n_envs=8,
+            n_worlds=8,
             checkpoint_every=2,
             seed=seed,
             results_dir=str(runs),
@@ -109,7 +109,7 @@ def play_zoo_policy(name: str, out_dir: Path, n_steps: int = 500) -> dict:
     policy = load_policy(name)
     env = LocoEnv.make(policy.entry.env_name, seed=123, **policy.env_options())
     report = gait_report(policy.agent, env, out_dir, n_steps=n_steps)
-    metrics = policy.evaluate(n_envs=4)
+    metrics = policy.evaluate(n_worlds=4)
     rates = policy.entry.expert_gait.get("touchdowns_per_s")
     expert = sum(rates) / len(rates) if rates else None
     summary = (

@@ -22,15 +22,15 @@ class PointMassTracking:
     """Batched circle tracking (``BatchedLocoEnv``'s interface: reset(mask), step, observe)."""
 
     def __init__(
-        self, n_envs: int, seed: int = 0, horizon: int = 100, dt: float = 0.05, max_error: float = 1.0
+        self, n_worlds: int, seed: int = 0, horizon: int = 100, dt: float = 0.05, max_error: float = 1.0
     ) -> None:
-        if n_envs < 1:
-            raise ValueError(f"need n_envs >= 1, got {n_envs}")
-        self.n_envs, self.horizon, self.dt, self.max_error = n_envs, horizon, dt, max_error
+        if n_worlds < 1:
+            raise ValueError(f"need n_worlds >= 1, got {n_worlds}")
+        self.n_worlds, self.horizon, self.dt, self.max_error = n_worlds, horizon, dt, max_error
         self.rng = np.random.default_rng(seed)
-        self.p, self.v = np.zeros((n_envs, 2)), np.zeros((n_envs, 2))
-        self.t = np.zeros(n_envs, dtype=int)
-        self.radius, self.phase, self.omega = np.ones(n_envs), np.zeros(n_envs), np.ones(n_envs)
+        self.p, self.v = np.zeros((n_worlds, 2)), np.zeros((n_worlds, 2))
+        self.t = np.zeros(n_worlds, dtype=int)
+        self.radius, self.phase, self.omega = np.ones(n_worlds), np.zeros(n_worlds), np.ones(n_worlds)
         high = np.full(8, 10.0)
         self.info = MDPInfo(Box(-high, high), Box(-np.ones(2), np.ones(2)), 0.99, horizon, dt=dt)
 
@@ -41,8 +41,8 @@ class PointMassTracking:
         tangent = np.stack([-np.sin(angle), np.cos(angle)], -1)
         return self.radius[:, None] * unit, (self.radius * self.omega)[:, None] * tangent
 
-    def reset(self, mask: np.ndarray | None = None) -> np.ndarray:
-        ids = np.arange(self.n_envs) if mask is None else np.flatnonzero(mask)
+    def reset(self, mask: np.ndarray | None = None) -> tuple[np.ndarray, dict]:
+        ids = np.arange(self.n_worlds) if mask is None else np.flatnonzero(mask)
         n = len(ids)
         self.radius[ids] = self.rng.uniform(0.4, 0.8, n)
         self.phase[ids] = self.rng.uniform(0.0, 2 * np.pi, n)
@@ -51,7 +51,7 @@ class PointMassTracking:
         p_ref, v_ref = self.reference(self.t)
         self.p[ids] = p_ref[ids] + self.rng.normal(0.0, 0.05, (n, 2))
         self.v[ids] = v_ref[ids]
-        return self.observe()
+        return self.observe(), {}
 
     def observe(self, group: str = "policy") -> np.ndarray:
         p_ref, v_ref = self.reference(self.t)
@@ -73,7 +73,7 @@ class PointMassTracking:
         info = {
             "timeout": (self.t >= self.horizon) & ~absorbing,
             "obs_disc_diff": self.observe("disc_diff"),
-            "reward_group_task": np.zeros(self.n_envs),
+            "reward_group_task": np.zeros(self.n_worlds),
             "tracking_error": error,
         }
         return self.observe(), -error, absorbing, info
@@ -90,12 +90,12 @@ class PointMassTracking:
 
 def tracking_error(env: PointMassTracking, act, n_steps: int = 100) -> float:
     """Mean position error over ``n_steps`` of ``act(obs)`` from fresh episodes (fallen worlds restart)."""
-    obs = env.reset()
+    obs, _ = env.reset()
     errors = []
     for _ in range(n_steps):
         obs, _, absorbing, info = env.step(act(obs))
         errors.append(info["tracking_error"])
         done = absorbing | info["timeout"]
         if done.any():
-            obs = env.reset(done)
+            obs, _ = env.reset(done)
     return float(np.mean(errors))

@@ -32,7 +32,7 @@ def test_interval_hook_fires_in_each_world_on_its_own_clock():
     hook = RecordingHook(interval=0.05)  # 5 control steps of 10 ms
     batched = BatchedLocoEnv(ENV, 3, seed=0, hooks=(hook,))
     batched.reset()
-    hold = np.tile(stand_action(batched.env), (3, 1))
+    hold = np.tile(stand_action(batched), (3, 1))
     fired = {0: [], 1: [], 2: []}
     for t in range(1, 13):
         batched.set_training_progress(global_step=t)
@@ -68,13 +68,15 @@ class TimeTorque(ControlMode):
 
 
 def test_substep_control_law_runs_at_every_physics_substep():
+    from mushroom_loco.environments.core.worlds import WorldPieces
     from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
     from mushroom_loco.environments.tasks.unitree_a1 import THESIS_FALL_LIMITS
     from mushroom_loco.robots import get_robot
 
     robot = get_robot("a1")
     law = TimeTorque(robot)
-    env = LocoEnv(robot, law, DirectionSpeedGoal(), THESIS_FALL_LIMITS, seed=0)
+    pieces = WorldPieces(robot=robot, control=law, goal=DirectionSpeedGoal(), fall_limits=THESIS_FALL_LIMITS)
+    env = LocoEnv(pieces, seed=0)
     env.reset()
     env.step(np.zeros(12))
     times = np.concatenate(law.times)
@@ -144,7 +146,7 @@ def test_per_world_parameters_differ_and_stay_put_unless_redrawn(redraw):
     np.testing.assert_allclose(masses, 4.713 * randomizer.values["body_mass"], rtol=1e-6)
     kp = np.array([m.actuator_gainprm[0, 0] for m in models])
     np.testing.assert_allclose(kp, 100.0 * randomizer.values["kp"])
-    hold = np.tile(stand_action(batched.env), (3, 1))
+    hold = np.tile(stand_action(batched), (3, 1))
     for _ in range(30):
         batched.step(hold)
     heights = batched.qpos[:, 2].copy()
@@ -170,7 +172,7 @@ def test_policy_and_critic_groups_from_live_states_equal_dataset_rows():
     batched = BatchedLocoEnv(
         "UnitreeA1.8dir_any_yaw.torque", 3, seed=1, observation_groups={"critic": critic}
     )
-    env = batched.env
+    env = batched
     batched.reset()
     rng = np.random.default_rng(0)
     for _ in range(5):
@@ -255,7 +257,7 @@ def test_timeouts_are_not_absorbing_in_the_single_env_and_vector_core_dataset():
 def test_phase_clock_advances_per_world_and_restarts_at_reset():
     batched = BatchedLocoEnv(ENV, 2, seed=0, hooks=(PhaseClock(period=0.5),), observation_parts=("phase",))
     batched.reset()
-    hold = np.tile(stand_action(batched.env), (2, 1))
+    hold = np.tile(stand_action(batched), (2, 1))
     for _ in range(10):
         obs, *_ = batched.step(hold)
     np.testing.assert_allclose(batched.core.phase, 0.2)
@@ -271,8 +273,10 @@ def test_bad_core_options_raise():
         LocoEnv.make(ENV, hooks=(RecordingHook(interval=0.001),))
     with pytest.raises(ValueError, match="low <= high"):
         RandomizationRanges(body_mass=(1.2, 0.8))
-    with pytest.raises(RuntimeError, match="BatchedLocoEnv"):
-        LocoEnv.make(ENV, n_worlds=2).reset()
+    with pytest.raises(TypeError, match="BatchedLocoEnv"):
+        LocoEnv.make(ENV, n_worlds=2)
+    with pytest.raises(TypeError, match="unknown env options \\['horizn'\\]"):
+        LocoEnv.make(ENV, horizn=10)
 
 
 def test_observation_noise_is_per_term_on_live_states_only_and_seeded():

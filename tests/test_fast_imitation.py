@@ -106,7 +106,7 @@ def test_behaviour_cloning_fits_the_actions_and_checks_shapes():
     env = BatchedLocoEnv("UnitreeA1.straight.torque", 1, n_threads=1)
     agent = BatchedPPO(env.info, PPOConfig(actor_hidden=(32,), critic_hidden=(16,)), seed=0)
     dataset = load_dataset(DATA)
-    obs = env.env.obs_from_state(dataset.qpos, dataset.qvel, dataset.goals)
+    obs = env.obs_from_state(dataset.qpos, dataset.qvel, dataset.goals)
     errors = clone_behaviour(agent, obs, dataset.actions, epochs=30, seed=0)
     assert errors["bc_mse_after"] < 0.3 * errors["bc_mse_before"]
     with torch.no_grad():

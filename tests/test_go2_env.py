@@ -169,7 +169,7 @@ def test_randomized_parameters_lie_in_their_ranges_and_differ_between_worlds():
     nominal = LocoEnv.make("UnitreeGo2.trot", **QUIET).model.body_mass[base]
     masses = [m.body_mass[base] for m in batched.core.models]
     np.testing.assert_allclose(masses, nominal + values["added_base_mass"])
-    np.testing.assert_array_equal(batched.env.control.motor_offsets, values["motor_offset"])
+    np.testing.assert_array_equal(batched.control.motor_offsets, values["motor_offset"])
 
 
 def test_a_push_changes_the_base_velocity_by_the_drawn_amount():
@@ -205,11 +205,11 @@ def test_stock_mushroom_core_runs_and_batched_world_i_equals_single_env_seed_plu
     n, seed, steps = 3, 7, 40
     actions = np.random.default_rng(0).uniform(-1, 1, (steps, n, 12))
     batched = BatchedLocoEnv("UnitreeGo2.trot", n, seed=seed, pushes=VelocityPush(interval=0.2))
-    first = batched.reset()
+    first, _ = batched.reset()
     sequences = [[first[i]] for i in range(n)]
     for t in range(steps):
         o, _, absorbing, _ = batched.step(actions[t])
-        fresh = batched.reset(mask=absorbing) if absorbing.any() else None
+        fresh = batched.reset(mask=absorbing)[0] if absorbing.any() else None
         for i in range(n):
             sequences[i].append(o[i])
             if absorbing[i]:

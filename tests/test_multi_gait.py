@@ -51,7 +51,7 @@ def bound_short_reference(n_worlds=6, seed=0, **kwargs):
 
 def test_phase_stays_in_the_worlds_interval_and_wraps_within_its_own_clip():
     env, hook = bound_short_reference()
-    core, ids = env.core, np.arange(env.n_envs)
+    core, ids = env.core, np.arange(env.n_worlds)
     gait, local0 = hook.gait.copy(), hook.local.copy()
     lengths = np.array([7, 11, 13])
     for t in range(1, 60):
@@ -67,12 +67,12 @@ def test_phase_stays_in_the_worlds_interval_and_wraps_within_its_own_clip():
 def test_gait_is_drawn_per_world_and_reproducible_with_the_seed():
     def draw(seed):
         env = BatchedLocoEnv("UnitreeGo2.gaits", 16, seed=seed, **QUIET)
-        obs = env.reset()
-        reference = env.env.reference
+        obs, _ = env.reset()
+        reference = env.reference
         return reference.gait.copy(), reference.local.copy(), obs[:, phase_column(env)].ravel(), env
 
     gait, local, phase, env = draw(3)
-    assert isinstance(env.env.reference, MultiGaitReference)
+    assert isinstance(env.reference, MultiGaitReference)
     assert len(set(gait.tolist())) >= 3  # 16 uniform draws from 4 gaits
     np.testing.assert_allclose(phase, (gait + 0.5) / 4)  # the task observes one phase per gait
     again = draw(3)
@@ -81,7 +81,7 @@ def test_gait_is_drawn_per_world_and_reproducible_with_the_seed():
     other = draw(4)
     assert not (np.array_equal(other[0], gait) and np.array_equal(other[1], local))
     # the state is the clip's at the world's frame (RSI), xy zeroed
-    reference = env.env.reference
+    reference = env.reference
     for i in range(3):
         expected = reference_clip(GAITS[gait[i]]).qpos[local[i]].copy()
         expected[:2] = 0.0
@@ -97,7 +97,7 @@ def test_gait_is_drawn_per_world_and_reproducible_with_the_seed():
 def test_without_rsi_a_world_starts_at_the_first_frame_of_its_drawn_gait():
     env = BatchedLocoEnv("UnitreeGo2.gaits", 8, seed=0, reference_state_init=False, **QUIET)
     env.reset()
-    reference = env.env.reference
+    reference = env.reference
     assert np.all(reference.local == 0)
     np.testing.assert_array_equal(reference.frame, reference.starts[reference.gait])
     np.testing.assert_allclose(env.core.phase, (reference.gait + 0.5) / 4)
@@ -105,8 +105,8 @@ def test_without_rsi_a_world_starts_at_the_first_frame_of_its_drawn_gait():
 
 def test_switch_interval_switches_gaits_at_the_same_relative_position():
     env = BatchedLocoEnv("UnitreeGo2.gaits", 8, seed=1, gait_switch_interval=0.1, **QUIET)  # every 5 steps
-    obs = env.reset()
-    reference = env.env.reference
+    obs, _ = env.reset()
+    reference = env.reference
     assert reference.switch_interval == 0.1
     for _ in range(3):
         gait, local = reference.gait.copy(), reference.local.copy()
@@ -119,7 +119,7 @@ def test_switch_interval_switches_gaits_at_the_same_relative_position():
     # clips of other lengths: the same fraction of the new clip
     short_env, hook = bound_short_reference(switch_interval=1.0)
     before_gait, before_local = hook.gait.copy(), hook.local.copy()
-    hook.on_interval(short_env.core, np.arange(short_env.n_envs))
+    hook.on_interval(short_env.core, np.arange(short_env.n_worlds))
     lengths = np.array([7, 11, 13])
     assert np.all(hook.gait != before_gait)
     np.testing.assert_array_equal(hook.local, before_local * lengths[hook.gait] // lengths[before_gait])
@@ -128,11 +128,11 @@ def test_switch_interval_switches_gaits_at_the_same_relative_position():
 
 def test_hold_phase_makes_every_phase_observation_constant_and_picks_the_gait():
     env = BatchedLocoEnv("UnitreeGo2.gaits", 6, seed=2, **QUIET)
-    reference = env.env.reference
+    reference = env.reference
     column = phase_column(env)
     for value, gait in ((0.1, 0), (0.25, 1), (0.6, 2), (0.99, 3)):
         reference.hold_phase(value)
-        obs = env.reset()
+        obs, _ = env.reset()
         frames = [reference.local.copy()]
         for _ in range(8):
             np.testing.assert_array_equal(obs[:, column].ravel(), value)
@@ -164,7 +164,7 @@ def test_hold_phase_makes_every_phase_observation_constant_and_picks_the_gait():
 def test_midpoint_observation_is_constant_per_gait():
     env, hook = bound_short_reference(observed_phase="midpoint")
     for _ in range(5):
-        hook.after_step(env.core, np.arange(env.n_envs))
+        hook.after_step(env.core, np.arange(env.n_worlds))
         np.testing.assert_allclose(env.core.phase, (hook.gait + 0.5) / 3)
 
 
@@ -173,7 +173,7 @@ def test_imitation_targets_at_a_worlds_frame_are_the_single_clips_at_its_local_f
     env.reset()
     for _ in range(3):
         env.step(np.zeros((12, 12)))
-    multi = env.env.reference
+    multi = env.reference
     singles = []
     for name in GAITS:
         single = ReferenceMotion(clips[name])
@@ -196,13 +196,13 @@ def test_the_gaits_task_builds_and_steps_batched_and_single():
     env = BatchedLocoEnv("UnitreeGo2.gaits", 3, seed=0, **QUIET)
     assert "phase_linear" in env.core.observation.parts
     assert "phase_linear" in env.core.observations["critic"].parts
-    obs = env.reset()
+    obs, _ = env.reset()
     assert obs.shape == (3, env.info.observation_space.shape[0])
     for _ in range(5):
         obs, reward, absorbing, info = env.step(np.random.default_rng(0).uniform(-1, 1, (3, 12)))
     assert np.isfinite(obs).all() and np.isfinite(reward).all()
     assert {"reward_group_task", "reward_group_imitation"} <= set(info)
-    assert env.env.reference.names == GAITS
+    assert env.reference.names == GAITS
     single = LocoEnv.make("UnitreeGo2.gaits", seed=0, randomization=None, pushes=False)
     single.reset()
     assert single.step(np.zeros(12))[0].shape == (env.info.observation_space.shape[0],)
@@ -245,7 +245,7 @@ def test_gait_pattern_of_an_untrained_agent_is_plotted(tmp_path):
             contacts.dtype == bool and contacts.ndim == 2 and contacts.shape[1] == 4 and len(contacts) <= 15
         )
     assert env.core.progress.action_prior_weight == 0.7 and not agent.deterministic
-    assert env.env.reference.held is None
+    assert env.reference.held is None
     again = gait_pattern(agent, env, n_steps=15)
     path = plot_gait_pattern(patterns, FEET, env.info.dt, tmp_path / "gaits.png", {g: 0.1 for g in GAITS})
     assert path.stat().st_size > 1000
@@ -308,10 +308,10 @@ def test_a_pickled_env_continues_with_the_same_gaits():
     for _ in range(4):
         env.step(np.zeros((4, 12)))
     copy = pickle.loads(pickle.dumps(env))
-    assert copy.env.reference in copy.core.hooks  # the env and its core still share the hook
+    assert copy.reference in copy.core.hooks  # the env and its core still share the hook
     for _ in range(7):
         env.step(np.zeros((4, 12)))
         copy.step(np.zeros((4, 12)))
     for name in ("gait", "local", "frame"):
-        np.testing.assert_array_equal(getattr(copy.env.reference, name), getattr(env.env.reference, name))
+        np.testing.assert_array_equal(getattr(copy.reference, name), getattr(env.reference, name))
     np.testing.assert_array_equal(copy.core.phase, env.core.phase)

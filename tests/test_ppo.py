@@ -28,20 +28,20 @@ class PointMasses:
     −|x| − 0.01|a|, episodes of ``horizon`` steps end in a time-out (never absorbing).
     Same ``reset(mask)`` / ``step(actions)`` / ``info["timeout"]`` API as ``BatchedLocoEnv``."""
 
-    def __init__(self, n_envs: int = 16, horizon: int = 50, seed: int = 0) -> None:
-        self.n_envs, self.horizon = n_envs, horizon
+    def __init__(self, n_worlds: int = 16, horizon: int = 50, seed: int = 0) -> None:
+        self.n_worlds, self.horizon = n_worlds, horizon
         self.rng = np.random.default_rng(seed)
-        self.x = np.zeros(n_envs)
-        self.t = np.zeros(n_envs, dtype=int)
+        self.x = np.zeros(n_worlds)
+        self.t = np.zeros(n_worlds, dtype=int)
         self.info = MDPInfo(
             Box(-np.full(1, 10.0), np.full(1, 10.0)), Box(-np.ones(1), np.ones(1)), 0.99, horizon
         )
 
-    def reset(self, mask: np.ndarray | None = None) -> np.ndarray:
-        ids = np.arange(self.n_envs) if mask is None else np.flatnonzero(mask)
+    def reset(self, mask: np.ndarray | None = None) -> tuple[np.ndarray, dict]:
+        ids = np.arange(self.n_worlds) if mask is None else np.flatnonzero(mask)
         self.x[ids] = self.rng.uniform(-1.0, 1.0, len(ids))
         self.t[ids] = 0
-        return self.x[:, None].copy()
+        return self.x[:, None].copy(), {}
 
     def step(self, actions: np.ndarray) -> tuple:
         a = actions[:, 0]
@@ -51,7 +51,7 @@ class PointMasses:
         return (
             self.x[:, None].copy(),
             reward,
-            np.zeros(self.n_envs, dtype=bool),
+            np.zeros(self.n_worlds, dtype=bool),
             {"timeout": self.t >= self.horizon},
         )
 
@@ -62,7 +62,7 @@ class PointMasses:
 def mean_episode_reward(agent: BatchedPPO, deterministic: bool, seed: int = 123) -> float:
     """Mean per-step reward of one 50-step episode of 64 worlds from seeded starts."""
     env = PointMasses(64, seed=seed)
-    obs, total = env.reset(), 0.0
+    (obs, _), total = env.reset(), 0.0
     agent.deterministic = deterministic
     for _ in range(env.horizon):
         obs, reward, _, _ = env.step(agent.draw_action(obs))
@@ -73,7 +73,7 @@ def mean_episode_reward(agent: BatchedPPO, deterministic: bool, seed: int = 123)
 
 def fill(storage: RolloutStorage, rewards, values, absorbing, timeouts) -> None:
     """Steps of given rewards (T, N, G), values (T, N, G) and dones; other fields zero."""
-    T, N = storage.n_steps, storage.n_envs
+    T, N = storage.n_steps, storage.n_worlds
     zeros_obs = torch.zeros(N, storage.obs.shape[-1])
     zeros_act = torch.zeros(N, storage.actions.shape[-1])
     for t in range(T):

@@ -41,7 +41,7 @@ def test_registered_env_resets_and_steps_with_finite_values(name):
 
     batched = BatchedLocoEnv(name, 2, seed=0)
     try:
-        obs = batched.reset()
+        obs, _ = batched.reset()
         assert obs.shape == (2,) + obs_shape and np.isfinite(obs).all()
         for _ in range(5):
             obs, reward, _, _ = batched.step(rng.uniform(-1, 1, (2,) + act_shape))

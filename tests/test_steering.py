@@ -87,9 +87,9 @@ def test_facing_reward_on_hand_set_states(g1_model):
 def test_task_reward_is_the_weighted_sum_on_live_worlds():
     reward = Reward(groups={"task": MIMICKIT_WEIGHTS})
     worlds = g1_worlds(2, 0, [SteeringCommand(speed_range=(0.2, 1.0))], reward=reward)
-    worlds.reset_all()
+    worlds.reset()
     for _ in range(3):
-        _, total, _, info = worlds.step_all(np.zeros((2, G1.n_joints)))
+        _, total, _, info = worlds.step(np.zeros((2, G1.n_joints)))
     view = worlds.view()
     d_tar, speed = worlds.goal[:, :2], worlds.goal[:, 2:]
     yaw = view.rpy[:, 2]
@@ -106,13 +106,13 @@ def test_task_reward_is_the_weighted_sum_on_live_worlds():
 def test_command_changes_at_the_drawn_times_and_holds_between():
     hook = SteeringCommand(change_interval=(0.1, 0.3), speed_range=(0.2, 0.9))
     worlds = g1_worlds(1, 7, [hook])
-    worlds.reset_all()
+    worlds.reset()
     dt = worlds.dt
     goals, change_steps = [worlds.goal[0].copy()], []
     for step in range(1, 201):
         due = hook.next_change[0]
         before = worlds.goal[0].copy()
-        worlds.step_all(ZEROS)
+        worlds.step(ZEROS)
         goal = worlds.goal[0].copy()
         if step * dt >= due - 1e-9:
             change_steps.append(step)
@@ -128,7 +128,7 @@ def test_command_changes_at_the_drawn_times_and_holds_between():
     assert gaps.min() >= 0.1 - dt and gaps.max() <= 0.3 + dt
     np.testing.assert_allclose(np.linalg.norm(goals[:, :2], axis=-1), 1.0)
     assert goals[:, 2].min() >= 0.2 and goals[:, 2].max() <= 0.9
-    worlds.reset_all()  # a reset draws a new command and restarts the clock
+    worlds.reset()  # a reset draws a new command and restarts the clock
     assert hook.changes[0] == 0 and 0.1 <= hook.next_change[0] <= 0.3
     worlds.close()
 
@@ -137,10 +137,10 @@ def test_world_i_of_a_batch_equals_a_single_world_seeded_seed_plus_i():
     def run(n, seed):
         hook = SteeringCommand(change_interval=(0.05, 0.2))
         worlds = g1_worlds(n, seed, [hook])
-        worlds.reset_all()
+        worlds.reset()
         out = [worlds.goal.copy()]
         for _ in range(60):
-            worlds.step_all(np.zeros((n, G1.n_joints)))
+            worlds.step(np.zeros((n, G1.n_joints)))
             out.append(worlds.goal.copy())
         worlds.close()
         return np.array(out), hook.changes.copy()
@@ -159,10 +159,10 @@ def test_directions_relative_to_the_heading_turn_at_most_the_range():
         change_interval=(0.05, 0.1), direction_range=(-np.pi / 4, np.pi / 4), relative_to="heading"
     )
     worlds = g1_worlds(4, 3, [hook])
-    worlds.reset_all()
+    worlds.reset()
     for _ in range(30):
         due = worlds.episode_step * worlds.dt + worlds.dt >= hook.next_change - 1e-9
-        worlds.step_all(np.zeros((4, G1.n_joints)))
+        worlds.step(np.zeros((4, G1.n_joints)))
         new_yaw = worlds.view().rpy[:, 2]
         theta = np.arctan2(worlds.goal[:, 1], worlds.goal[:, 0])
         turn = np.angle(np.exp(1j * (theta - new_yaw)))

@@ -32,7 +32,7 @@ def put_on_reference(core, ids):
 def walk(batched, steps, seed=0, scale=0.5):
     rng = np.random.default_rng(seed)
     for _ in range(steps):
-        out = batched.step(rng.uniform(-scale, scale, (batched.n_envs, 12)))
+        out = batched.step(rng.uniform(-scale, scale, (batched.n_worlds, 12)))
     return out
 
 
@@ -42,10 +42,10 @@ def test_disc_features_live_equal_the_same_states_as_dataset_rows():
     _, _, _, info = walk(batched, 5)
     disc = batched.core.observations["disc"]
     assert disc.dim == 43 and info["obs_disc"].shape == (3, 43)  # AMP_for_hardware's quadruped features
-    rows = batched.env.obs_from_state(batched.qpos, batched.qvel, group="disc")
+    rows = batched.obs_from_state(batched.qpos, batched.qvel, group="disc")
     np.testing.assert_allclose(rows, info["obs_disc"], rtol=0, atol=1e-12)
     data, model = batched.core.datas[1], batched.core.model
-    feet = [data.site_xpos[model.site(f).id] - data.qpos[:3] for f in batched.env.robot.feet]
+    feet = [data.site_xpos[model.site(f).id] - data.qpos[:3] for f in batched.robot.feet]
     rotation = data.xmat[model.body("base").id].reshape(3, 3)
     np.testing.assert_allclose(
         info["obs_disc"][1, disc.slices["feet_pos_base"]], (np.array(feet) @ rotation).ravel(), atol=1e-9
@@ -74,7 +74,7 @@ def test_policy_and_critic_observations_and_rewards_are_unchanged_bit_for_bit(op
 def test_reference_minus_agent_is_zero_on_the_reference():
     batched = BatchedLocoEnv("UnitreeGo2.trot", 3, seed=4, **TRACKED)
     core = batched.core
-    start = batched.reset()
+    start, _ = batched.reset()
     np.testing.assert_allclose(core.observations["disc_diff"](core.view()), 0.0, atol=1e-12)  # RSI: on it
     walk(batched, 12)
     put_on_reference(core, [0, 2])
@@ -85,7 +85,7 @@ def test_reference_minus_agent_is_zero_on_the_reference():
     assert np.abs(diff[1]).max() > 1e-2
     np.testing.assert_allclose(core.hook_state["reference_tracking"].pose_error(view)[[0, 2]], 0.0, atol=1e-9)
     with pytest.raises(MissingStateError, match="reference_tracking"):
-        batched.env.obs_from_state(batched.qpos, batched.qvel, group="disc_diff")
+        batched.obs_from_state(batched.qpos, batched.qvel, group="disc_diff")
 
 
 def test_a_pose_error_beyond_the_threshold_is_absorbing_and_the_time_out_is_not():
@@ -182,7 +182,7 @@ def test_deepmimic_terms_are_one_on_the_reference_and_hand_computed_off_it():
     put_on_reference(core, [0])
     for name, value in terms().items():
         assert value[0] == pytest.approx(1.0, abs=1e-9) and value[1] < value[0] - 1e-6, name
-    joints, vels = batched.env.layout.joint_pos, batched.env.layout.joint_vel
+    joints, vels = batched.layout.joint_pos, batched.layout.joint_vel
     core.datas[0].qpos[joints] += 0.1
     core.datas[0].qvel[vels] += 1.0
     core.refresh(np.arange(1))
@@ -204,7 +204,7 @@ def test_a_pickled_tracking_env_continues_identically():
     batched.reset()
     walk(batched, 4, scale=0.2)
     copy = pickle.loads(pickle.dumps(batched))
-    assert copy.core.hook_state["reference_tracking"] is copy.env.tracking
+    assert copy.core.hook_state["reference_tracking"] is copy.tracking
     for a, b in zip(walk(batched, 5, seed=1, scale=0.2), walk(copy, 5, seed=1, scale=0.2)):
         if isinstance(a, dict):
             for key in a:

@@ -49,7 +49,7 @@ def test_world_i_reproduces_single_env_with_seed_plus_i():
         obs.append(o)
         if absorbing.any():
             resets += absorbing
-            obs.append(batched.reset(mask=absorbing))
+            obs.append(batched.reset(mask=absorbing)[0])
     assert resets.sum() > 0  # worlds fell and were reset on their own
     for i in range(n):
         single = LocoEnv.make(ENV, seed=seed + i)
@@ -66,12 +66,12 @@ def test_world_i_reproduces_single_env_with_seed_plus_i():
 def batched_world_sequence(batched, actions, i, steps):
     """World i's observations in a fresh replay of the same batched run (resets included)."""
     batched.seed(5)
-    seq = [batched.reset()[i]]
+    seq = [batched.reset()[0][i]]
     for t in range(steps):
         o, _, absorbing, _ = batched.step(actions[t])
         seq.append(o[i])
         if absorbing.any():
-            fresh = batched.reset(mask=absorbing)
+            fresh = batched.reset(mask=absorbing)[0]
             if absorbing[i]:
                 seq.append(fresh[i])
     return seq
@@ -79,11 +79,11 @@ def batched_world_sequence(batched, actions, i, steps):
 
 def test_resets_touch_only_the_masked_worlds():
     batched = BatchedLocoEnv(ENV, 4, seed=0)
-    before = batched.reset()
+    before, _ = batched.reset()
     for _ in range(5):
         after, *_ = batched.step(np.zeros((4, 12)))
     mask = np.array([False, True, False, False])
-    reset = batched.reset(mask=mask)
+    reset, _ = batched.reset(mask=mask)
     np.testing.assert_array_equal(reset[[0, 2, 3]], after[[0, 2, 3]])
     assert not np.array_equal(reset[1], after[1])
     frozen, *_ = batched.step(np.zeros((4, 12)), mask=np.array([True, False, True, True]))

@@ -235,10 +235,10 @@ def test_world_i_of_a_batch_equals_a_single_world_seeded_seed_plus_i():
     def run(n, seed):
         hook = WristForces("multi", curriculum=None)
         worlds = g1_worlds(n, seed, [hook])
-        worlds.reset_all()
+        worlds.reset()
         out = []
         for _ in range(15):
-            worlds.step_all(np.zeros((n, G1.n_joints)))
+            worlds.step(np.zeros((n, G1.n_joints)))
             out.append(hook.forces.copy())
         return np.array(out)
 
@@ -251,10 +251,10 @@ def test_world_i_of_a_batch_equals_a_single_world_seeded_seed_plus_i():
 def test_pickle_round_trip_keeps_the_forces():
     hook = WristForces("multi", curriculum=None, probability=0.5)
     worlds = g1_worlds(2, 0, [hook])
-    worlds.reset_all()
+    worlds.reset()
     zeros = np.zeros((2, G1.n_joints))
     for _ in range(10):
-        worlds.step_all(zeros)
+        worlds.step(zeros)
     copy = pickle.loads(pickle.dumps(worlds))
     loaded = next(h for h in copy.hooks if isinstance(h, WristForces))
     assert copy.hook_state["wrist_forces"] is loaded.forces
@@ -263,8 +263,8 @@ def test_pickle_round_trip_keeps_the_forces():
     for i in range(2):
         np.testing.assert_array_equal(copy.datas[i].xfrc_applied[ids, :3], hook.forces[i])
     for _ in range(5):  # both continue bit for bit
-        worlds.step_all(zeros)
-        copy.step_all(zeros)
+        worlds.step(zeros)
+        copy.step(zeros)
         np.testing.assert_array_equal(copy.qpos, worlds.qpos)
         np.testing.assert_array_equal(loaded.forces, hook.forces)
     copy.close()

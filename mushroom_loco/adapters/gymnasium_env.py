@@ -186,14 +186,14 @@ class LocoVectorEnv(VectorEnv):
             raise TypeError(f"keyword arguments {sorted(env_kwargs)} go with an env name, not a built env")
         if not isinstance(env, BatchedLocoEnv):
             raise TypeError(f"expected a registry name or a BatchedLocoEnv, got {type(env).__name__}")
-        if num_envs is not None and num_envs != env.n_envs:
-            raise ValueError(f"num_envs={num_envs} but the batched env has {env.n_envs} worlds")
+        if num_envs is not None and num_envs != env.n_worlds:
+            raise ValueError(f"num_envs={num_envs} but the batched env has {env.n_worlds} worlds")
         self.batched = env
-        self.num_envs = env.n_envs
+        self.num_envs = env.n_worlds
         self.autoreset_mode = AutoresetMode(autoreset_mode)
         self.metadata = {**self.metadata, "autoreset_mode": self.autoreset_mode}
         self.render_mode = None
-        self.single_observation_space = observation_box(env.env)
+        self.single_observation_space = observation_box(env)
         self.single_action_space = gym_box(env.info.action_space)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
@@ -214,7 +214,7 @@ class LocoVectorEnv(VectorEnv):
             mask = np.asarray(mask, dtype=bool)
         ids = np.arange(self.num_envs) if mask is None else np.flatnonzero(mask)
         self._seed(seed, ids)
-        obs = self.batched.reset(mask)
+        obs, _ = self.batched.reset(mask)
         self._autoreset[ids] = False
         return obs, {}
 
@@ -231,7 +231,7 @@ class LocoVectorEnv(VectorEnv):
             final_obs = np.full(self.num_envs, None, dtype=object)
             for i in np.flatnonzero(done):
                 final_obs[i] = obs[i].copy()
-            obs[done] = self.batched.reset(done)[done]
+            obs[done] = self.batched.reset(done)[0][done]
             infos = _masked(info, ~done)
             infos.update(final_obs=final_obs, _final_obs=done, final_info=_masked(info, done))
             infos["_final_info"] = done.copy()
@@ -247,7 +247,7 @@ class LocoVectorEnv(VectorEnv):
         else:
             self.batched.core.check_action(actions)
             obs, reward, terminated, info = None, np.zeros(self.num_envs), np.zeros(self.num_envs, bool), {}
-        reset_obs = self.batched.reset(resetting)
+        reset_obs, _ = self.batched.reset(resetting)
         obs = reset_obs if obs is None else obs
         obs[resetting] = reset_obs[resetting]
         reward[resetting] = 0.0

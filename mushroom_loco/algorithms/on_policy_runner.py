@@ -1,5 +1,5 @@
 """``OnPolicyRunner``: the rollout → update loop of ``BatchedPPO`` on a batched env (rsl_rl's
-runner role; checkpoints, resuming and metric files come later).
+runner role; run folders, checkpoints and exact resume are ``experiments.common.runner``'s).
 
 A rollout step is three lines: ``agent.act`` → ``env.step`` → ``agent.process_step``. Worlds
 whose episode ended (absorbing or time-out) are reset with ``env.reset(mask)`` after the agent
@@ -22,8 +22,9 @@ class OnPolicyRunner:
     """Trains ``agent`` on ``env`` in rollouts of ``n_steps_per_env`` steps of all worlds.
 
     Args:
-        env (BatchedLocoEnv): N worlds (or any object with its ``reset(mask)`` / ``step(actions)``
-            / ``set_training_progress`` API, ``n_envs`` and ``info["timeout"]``);
+        env (BatchedLocoEnv): N worlds (or any object with its ``reset(mask) -> (obs, info)`` /
+            ``step(actions)`` / ``set_training_progress`` API, ``n_worlds`` and ``info["timeout"]``;
+            the critic observes ``info["obs_critic"]`` of both where there is one);
         agent (BatchedPPO): the learner; its storage is (re)built here for N worlds × T steps;
         n_steps_per_env (int): T, steps per world and rollout;
         reward_groups (tuple[str, ...], None): the env's reward groups, one per critic, read from
@@ -58,15 +59,13 @@ class OnPolicyRunner:
                 f"{self.reward_groups or '(the scalar reward)'}"
             )
         self.env, self.agent, self.n_steps = env, agent, int(n_steps_per_env)
-        self.n_envs = env.n_envs
-        # the env's "critic" observation group (info["obs_critic"] after a step), if it has one
-        core = getattr(env, "core", None)
-        self._critic_group = getattr(core, "observations", {}).get("critic")
-        agent.init_storage(self.n_envs, self.n_steps)
+        self.n_worlds = env.n_worlds
+        agent.init_storage(self.n_worlds, self.n_steps)
         self.global_step = 0
         self.iteration = 0
-        self.obs = env.reset()
-        self.critic_obs = self._fresh_critic_obs(self.obs)
+        self.obs, reset_info = env.reset()
+        # the env's "critic" observation group if it has one, else the policy's
+        self.critic_obs = reset_info.get("obs_critic", self.obs)
         if style is not None:
             style.start(env)
         if self.critic_obs.shape[1] != agent.critic_obs_dim:
@@ -103,8 +102,8 @@ class OnPolicyRunner:
                 done = absorbing | info["timeout"]
                 if done.any():
                     n_episodes += int(done.sum())
-                    obs = self.env.reset(done)
-                    critic_obs = np.where(done[:, None], self._fresh_critic_obs(obs), critic_obs)
+                    obs, reset_info = self.env.reset(done)
+                    critic_obs = np.where(done[:, None], reset_info.get("obs_critic", obs), critic_obs)
                     if self.style is not None:
                         self.style.start(self.env, done)
             collect_time = time.perf_counter() - start
@@ -114,7 +113,7 @@ class OnPolicyRunner:
             log = self.agent.update()
             log.update(style_log)
             elapsed = time.perf_counter() - start
-            n_samples = self.n_steps * self.n_envs
+            n_samples = self.n_steps * self.n_worlds
             self.global_step += n_samples
             self.iteration += 1
             names = self.reward_groups or ("reward",)
@@ -141,12 +140,8 @@ class OnPolicyRunner:
             raise ValueError(f"the env reports no reward groups {missing}; it has {have}")
         return np.stack([info[f"reward_group_{g}"] for g in self.reward_groups], axis=-1)
 
-    def _fresh_critic_obs(self, obs: np.ndarray) -> np.ndarray:
-        """Critic observations of the current states (after a reset); the policy's without a critic group.
-
-        ``BatchedLocoEnv.reset`` returns only the policy group, so the critic group is evaluated
-        here on the env's live state view (noise-free: no generators passed).
-        """
-        if self._critic_group is None:
-            return obs
-        return self._critic_group(self.env.core.view())
+    def __setstate__(self, state: dict) -> None:
+        if "n_worlds" in state:  # runs checkpointed before 0.2 named N n_worlds
+            state["n_worlds"] = state.pop("n_worlds")
+        state.pop("_critic_group", None)
+        self.__dict__.update(state)

@@ -224,9 +224,9 @@ class BatchedPPO(Agent):
         raise NotImplementedError("BatchedPPO trains on batched rollouts: use OnPolicyRunner.learn")
 
     # batched training ------------------------------------------------------------------------
-    def init_storage(self, n_envs: int, n_steps: int) -> None:
+    def init_storage(self, n_worlds: int, n_steps: int) -> None:
         self.storage = RolloutStorage(
-            n_steps, n_envs, self.obs_dim, self.critic_obs_dim, self.act_dim, self.n_groups
+            n_steps, n_worlds, self.obs_dim, self.critic_obs_dim, self.act_dim, self.n_groups
         )
         self._pending = None
 
@@ -261,7 +261,7 @@ class BatchedPPO(Agent):
         """
         if self._pending is None or self.storage is None:
             raise RuntimeError("process_step needs init_storage and an act() before it")
-        n = self.storage.n_envs
+        n = self.storage.n_worlds
         rewards_t = _as_tensor(rewards).reshape(n, -1)
         if rewards_t.shape[1] != self.n_groups:
             raise ValueError(

@@ -20,7 +20,7 @@ class RolloutStorage:
 
     Args:
         n_steps (int): T, steps per world and rollout;
-        n_envs (int): N, worlds;
+        n_worlds (int): N, worlds;
         obs_dim (int): policy observation size;
         critic_obs_dim (int): critic observation size (the policy's when there is no critic group);
         act_dim (int): action size;
@@ -28,16 +28,16 @@ class RolloutStorage:
     """
 
     def __init__(
-        self, n_steps: int, n_envs: int, obs_dim: int, critic_obs_dim: int, act_dim: int, n_groups: int
+        self, n_steps: int, n_worlds: int, obs_dim: int, critic_obs_dim: int, act_dim: int, n_groups: int
     ) -> None:
-        if min(n_steps, n_envs, obs_dim, critic_obs_dim, act_dim, n_groups) < 1:
+        if min(n_steps, n_worlds, obs_dim, critic_obs_dim, act_dim, n_groups) < 1:
             raise ValueError(
                 "RolloutStorage needs positive sizes, got "
-                f"n_steps={n_steps}, n_envs={n_envs}, obs_dim={obs_dim}, critic_obs_dim={critic_obs_dim}, "
+                f"n_steps={n_steps}, n_worlds={n_worlds}, obs_dim={obs_dim}, critic_obs_dim={critic_obs_dim}, "
                 f"act_dim={act_dim}, n_groups={n_groups}"
             )
-        T, N, G = n_steps, n_envs, n_groups
-        self.n_steps, self.n_envs, self.n_groups = T, N, G
+        T, N, G = n_steps, n_worlds, n_groups
+        self.n_steps, self.n_worlds, self.n_groups = T, N, G
         self.obs = torch.zeros(T, N, obs_dim)
         """(T, N, obs_dim) raw policy observations s_t."""
         self.critic_obs = torch.zeros(T, N, critic_obs_dim)
@@ -63,6 +63,11 @@ class RolloutStorage:
         self.advantages = torch.zeros(T, N, G)
         """(T, N, G) GAE advantages per group, not normalized (``compute_returns``)."""
         self.step = 0
+
+    def __setstate__(self, state: dict) -> None:
+        if "n_envs" in state:  # storages checkpointed before 0.2 named N n_envs
+            state["n_worlds"] = state.pop("n_envs")
+        self.__dict__.update(state)
 
     def add(
         self,
@@ -123,14 +128,14 @@ class RolloutStorage:
         group normalized over the T·N samples of the batch (APEX's multi-critic combination)."""
         flat = self.advantages.reshape(-1, self.n_groups)
         normalized = (flat - flat.mean(0)) / (flat.std(0) + eps)
-        return (normalized * weights).sum(-1).reshape(self.n_steps, self.n_envs)
+        return (normalized * weights).sum(-1).reshape(self.n_steps, self.n_worlds)
 
     def minibatches(
         self, n_minibatches: int, n_epochs: int, generator: torch.Generator
     ) -> Iterator[torch.Tensor]:
         """Index tensors into the flattened T·N samples: ``n_epochs`` shuffles, each split into
         ``n_minibatches`` parts of T·N // n_minibatches samples (a remainder is dropped)."""
-        n_samples = self.n_steps * self.n_envs
+        n_samples = self.n_steps * self.n_worlds
         size = n_samples // n_minibatches
         if size < 1:
             raise ValueError(f"{n_minibatches} minibatches of {n_samples} samples would be empty")
@@ -142,4 +147,4 @@ class RolloutStorage:
     def flat(self, name: str) -> torch.Tensor:
         """Field ``name`` with T and N merged: (T·N, ...)."""
         field = getattr(self, name)
-        return field.reshape(self.n_steps * self.n_envs, *field.shape[2:])
+        return field.reshape(self.n_steps * self.n_worlds, *field.shape[2:])

@@ -21,13 +21,13 @@ from mushroom_loco.environments.core.batched import BatchedLocoEnv
 class TransitionBuffer:
     """(T, N, ...) arrays of one fit's transitions; ``to_dataset`` lays them out world by world."""
 
-    def __init__(self, n_envs: int, capacity: int, obs_dim: int, act_dim: int) -> None:
-        self.states = np.zeros((capacity, n_envs, obs_dim))
-        self.actions = np.zeros((capacity, n_envs, act_dim))
-        self.rewards = np.zeros((capacity, n_envs))
-        self.next_states = np.zeros((capacity, n_envs, obs_dim))
-        self.absorbing = np.zeros((capacity, n_envs), dtype=bool)
-        self.last = np.zeros((capacity, n_envs), dtype=bool)
+    def __init__(self, n_worlds: int, capacity: int, obs_dim: int, act_dim: int) -> None:
+        self.states = np.zeros((capacity, n_worlds, obs_dim))
+        self.actions = np.zeros((capacity, n_worlds, act_dim))
+        self.rewards = np.zeros((capacity, n_worlds))
+        self.next_states = np.zeros((capacity, n_worlds, obs_dim))
+        self.absorbing = np.zeros((capacity, n_worlds), dtype=bool)
+        self.last = np.zeros((capacity, n_worlds), dtype=bool)
         self.info: dict[str, list[np.ndarray]] = defaultdict(list)
         self.size = 0
 
@@ -94,10 +94,10 @@ def draw_actions(agent, states: np.ndarray, act_dim: int) -> np.ndarray:
 
 
 def check_step_counts(
-    n_steps: int, n_steps_per_fit: int, n_envs: int = 1, steps_name: str = "n_steps"
+    n_steps: int, n_steps_per_fit: int, n_worlds: int = 1, steps_name: str = "n_steps"
 ) -> None:
     """Refuse step counts that do not add up: every collected transition must land in a fit of
-    exactly ``n_steps_per_fit`` transitions, made of whole batch steps of ``n_envs`` worlds.
+    exactly ``n_steps_per_fit`` transitions, made of whole batch steps of ``n_worlds`` worlds.
     ``steps_name`` names ``n_steps`` in the message (an experiment's ``n_steps_per_epoch``)."""
     if n_steps < 1 or n_steps_per_fit < 1:
         raise ValueError(f"need {steps_name} >= 1 and n_steps_per_fit >= 1, got {n_steps}, {n_steps_per_fit}")
@@ -107,11 +107,11 @@ def check_step_counts(
             f"{n_steps % n_steps_per_fit} steps would never be fitted; use e.g. {steps_name}="
             f"{_multiples_near(n_steps, n_steps_per_fit)}"
         )
-    if n_steps_per_fit % n_envs:
+    if n_steps_per_fit % n_worlds:
         raise ValueError(
-            f"n_steps_per_fit={n_steps_per_fit} is not a multiple of the {n_envs} worlds (a batch step "
+            f"n_steps_per_fit={n_steps_per_fit} is not a multiple of the {n_worlds} worlds (a batch step "
             f"adds one transition per world); use e.g. "
-            f"n_steps_per_fit={_multiples_near(n_steps_per_fit, n_envs)}"
+            f"n_steps_per_fit={_multiples_near(n_steps_per_fit, n_worlds)}"
         )
 
 
@@ -146,7 +146,7 @@ class VectorCore:
         it as a shorter batch would change the algorithm) and ``n_steps_per_fit`` a multiple of the
         number of worlds N (a batch step adds one transition per world).
         """
-        n = self.env.n_envs
+        n = self.env.n_worlds
         check_step_counts(n_steps, n_steps_per_fit, n)
         steps_per_fit = n_steps_per_fit // n
         buffer = TransitionBuffer(n, steps_per_fit, self._obs_dim, self._act_dim)
@@ -169,7 +169,7 @@ class VectorCore:
     def evaluate(self, n_episodes: int, quiet: bool = False, get_env_info: bool = False):
         """``n_episodes`` complete episodes, spread over the worlds up front (no bias towards short
         episodes), returned episode after episode like ``Core.evaluate``."""
-        n = self.env.n_envs
+        n = self.env.n_worlds
         quota = np.full(n, n_episodes // n) + (np.arange(n) < n_episodes % n)
         horizon = self.env.info.horizon
         episodes: list[list] = [[] for _ in range(n)]
@@ -215,11 +215,11 @@ class VectorCore:
 
     def _reset_all(self) -> np.ndarray:
         self.agent.episode_start()
-        return self.env.reset()
+        return self.env.reset()[0]
 
     def _reset_done(self, next_states: np.ndarray, done: np.ndarray) -> np.ndarray:
         if not done.any():
             return next_states
         self.agent.episode_start()
-        fresh = self.env.reset(mask=done)
+        fresh = self.env.reset(mask=done)[0]
         return np.where(done[:, None], fresh, next_states)

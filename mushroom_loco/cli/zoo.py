@@ -39,5 +39,5 @@ def main(argv: list[str], prog: str) -> int:
         )
     )
     if args.evaluate:
-        print(json.dumps(load_policy(args.name).evaluate(n_envs=args.envs), indent=1))
+        print(json.dumps(load_policy(args.name).evaluate(n_worlds=args.envs), indent=1))
     return 0

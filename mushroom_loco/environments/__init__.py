@@ -1,8 +1,19 @@
-"""Environments: ``LocoEnv`` and the robots' tasks, built from named pieces."""
+"""Environments: the robots' tasks as ``WorldPieces``, run by ``LocoWorlds`` behind two faces —
+``LocoEnv`` (mushroom-rl's single env) and ``BatchedLocoEnv`` (N worlds).
 
-from mushroom_loco.environments.core.registry import ENVIRONMENTS, UnknownEnvironmentError
-from mushroom_loco.environments.core.single import ActionError, LocoEnv
-from mushroom_loco.environments.mdp.control import ControlMode, PositionControl, TorqueControl, make_control
+Folders, lowest first: ``mdp/`` (terms and the hook protocol), ``motion/`` (reference clips and
+tracking), ``core/`` (the worlds, the faces, model building, registry), ``tasks/`` (A1, Go2, G1).
+"""
+
+from mushroom_loco.environments.core import ActionError, BatchedLocoEnv, LocoEnv, LocoWorlds, WorldPieces
+from mushroom_loco.environments.core.registry import ENVIRONMENTS, UnknownEnvironmentError, pieces_of
+from mushroom_loco.environments.mdp.control import (
+    CONTROL_MODES,
+    ControlMode,
+    PositionControl,
+    TorqueControl,
+    make_control,
+)
 from mushroom_loco.environments.mdp.goals import EIGHT_DIRECTIONS, DirectionSpeedGoal, ellipse_speed
 from mushroom_loco.environments.mdp.initial_state import DatasetStates, DefaultPose, InitialState
 from mushroom_loco.environments.mdp.observation import DEFAULT_PARTS, Observation
@@ -17,8 +28,6 @@ def environment_names() -> list[str]:
     """Every valid ``LocoEnv.make`` name. A class may list its own names with a classmethod
     ``registered_names()``; otherwise the A1 (and subclasses) give ``<class>.<task>.<control>``
     over ``A1_TASKS`` × ``CONTROL_MODES``, and any other class its bare name (``generate``'s defaults)."""
-    from mushroom_loco.environments.mdp.control import CONTROL_MODES
-
     names = []
     for class_name in ENVIRONMENTS.names():
         env_cls = ENVIRONMENTS.get(class_name)
@@ -37,6 +46,8 @@ __all__ = [
     "A1_TASKS",
     "G1_TASKS",
     "ActionError",
+    "BatchedLocoEnv",
+    "BatchedLocoEnv",
     "ControlMode",
     "DEFAULT_PARTS",
     "DatasetStates",
@@ -49,6 +60,8 @@ __all__ = [
     "FallLimits",
     "InitialState",
     "LocoEnv",
+    "LocoWorlds",
+    "LocoWorlds",
     "Observation",
     "PositionControl",
     "Reward",
@@ -58,7 +71,11 @@ __all__ = [
     "UnitreeG1",
     "UnitreeGo2",
     "UnknownEnvironmentError",
+    "WorldPieces",
+    "WorldPieces",
     "ellipse_speed",
     "environment_names",
     "make_control",
+    "pieces_of",
+    "pieces_of",
 ]

@@ -72,8 +72,8 @@ class MapEvaluator:
         env, core, tracking = self.env, self.env.core, self.tracking
         was_deterministic = agent.deterministic
         agent.deterministic = True
-        obs = env.reset()
-        n = env.n_envs
+        obs, _ = env.reset()
+        n = env.n_worlds
         alive = np.ones(n, dtype=bool)
         length = np.zeros(n, dtype=int)
         sums = dict.fromkeys(ERRORS + ("velocity_error", "heading_error"), 0.0)

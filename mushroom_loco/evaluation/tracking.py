@@ -42,8 +42,8 @@ class TrackingEvaluator:
         env.set_training_progress(action_prior_weight=0.0)  # deployment: no prior
         was_deterministic = agent.deterministic
         agent.deterministic = True
-        obs = env.reset()
-        n = env.n_envs
+        obs, _ = env.reset()
+        n = env.n_worlds
         alive = np.ones(n, dtype=bool)
         length = np.zeros(n, dtype=int)
         vel_sq, height_sq, n_height = 0.0, 0.0, 0

@@ -86,8 +86,8 @@ class WalkingEvaluator:
         env, core = self.env, self.env.core
         was_deterministic = agent.deterministic
         agent.deterministic = self.deterministic
-        obs = env.reset()
-        n = env.n_envs
+        obs, _ = env.reset()
+        n = env.n_worlds
         alive = np.ones(n, dtype=bool)
         length = np.zeros(n, dtype=int)
         r_sum, speed_sum, height_sum = np.zeros(n), np.zeros(n), np.zeros(n)

@@ -114,7 +114,7 @@ def reference_library(core):
 def style_reward(method: Method, config: DiscriminatorConfig, env, seed: int) -> StyleReward:
     """The discriminator of an adversarial method on a batched env: AMP's positives are K-frame
     windows of the reference clips' features by the env's own terms, ADD's the zero difference."""
-    size = env.core.observations[method.features].dim * method.n_frames
+    size = env.observations[method.features].dim * method.n_frames
     if method.features == "disc_diff":
         positives = ZeroSamples(size)
     else:
@@ -139,7 +139,7 @@ class OnPolicyTrainer:
         start = time.perf_counter()
         logs = self.runner.learn(self.n_iterations)
         elapsed = time.perf_counter() - start
-        n_samples = self.n_iterations * self.runner.n_steps * self.runner.n_envs
+        n_samples = self.n_iterations * self.runner.n_steps * self.runner.n_worlds
         skip = ("iteration", "global_step", "n_episodes", "steps_per_s")
         keys = [k for k in dict.fromkeys(k for log in logs for k in log) if k not in skip]
         row = {"env_steps": n_samples, "iteration": logs[-1]["iteration"]}
@@ -285,7 +285,7 @@ def experiment(
             pushes=eval_pushes,
             **env_kwargs,
         )
-        critic_dim = env.core.observations["critic"].dim
+        critic_dim = env.observations["critic"].dim
         agent = BatchedPPO(env.info, config, critic_obs_dim=critic_dim, seed=seed)
         style = style_reward(chosen, disc_config, env, seed) if disc_config else None
         groups = (STYLE_GROUPS if style else REWARD_GROUPS) if chosen.multi_critic else None

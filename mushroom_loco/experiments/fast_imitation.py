@@ -253,7 +253,7 @@ def expert_windows(env: BatchedLocoEnv, dataset, group: str, n_frames: int = 2) 
         raise ValueError(
             f"the demonstrations are at dt = {dataset.dt} s, the env steps {env.core.dt} s; resample them"
         )
-    rows = env.env.obs_from_state(
+    rows = env.obs_from_state(
         dataset.qpos,
         dataset.qvel,
         dataset.goals,
@@ -279,12 +279,12 @@ def warm_start(
     """Behaviour cloning of the demonstrations' (observation, action) rows; its errors in bc.json."""
     if dataset.actions is None:
         raise ValueError("bc_epochs needs demonstrations with actions; these have none")
-    if dataset.action_mode != env.env.control.name:
+    if dataset.action_mode != env.control.name:
         raise ValueError(
             f"the demonstrations hold {dataset.action_mode!r} actions, the env is controlled by "
-            f"{env.env.control.name!r}; behaviour cloning needs the same"
+            f"{env.control.name!r}; behaviour cloning needs the same"
         )
-    observations = env.env.obs_from_state(dataset.qpos, dataset.qvel, dataset.goals)
+    observations = env.obs_from_state(dataset.qpos, dataset.qvel, dataset.goals)
     write_json(run_dir / "bc.json", clone_behaviour(agent, observations, dataset.actions, epochs, seed=seed))
 
 

@@ -197,7 +197,7 @@ def experiment(
         eval_env = BatchedLocoEnv(
             env_name, n_eval_envs, seed=seed + 100_000, n_threads=physics_threads, **eval_kwargs
         )
-        agent = BatchedPPO(env.info, config, critic_obs_dim=env.core.observations["critic"].dim, seed=seed)
+        agent = BatchedPPO(env.info, config, critic_obs_dim=env.observations["critic"].dim, seed=seed)
         style = style_reward(chosen, disc_config, env, seed)
         style.reward_weight = 1.0  # per control step: MAP's rewards are not per second
         groups = ("task", "style") if steering else ("style",)

@@ -56,8 +56,8 @@ def gait_pattern(
     """
     if n_steps < 1:
         raise ValueError(f"gait_pattern needs n_steps >= 1, got {n_steps}")
-    if not 0 <= world < env.n_envs:
-        raise ValueError(f"world {world} out of range for an env of {env.n_envs} worlds")
+    if not 0 <= world < env.n_worlds:
+        raise ValueError(f"world {world} out of range for an env of {env.n_worlds} worlds")
     reference = multi_gait_reference(env)
     if phases is None:
         phases = [reference.midpoint(k) for k in range(reference.n_gaits)]
@@ -73,10 +73,10 @@ def gait_pattern(
     try:
         for name, phase in zip(names, phases):
             reference.hold_phase(phase)
-            obs = env.reset()
+            obs, _ = env.reset()
             contacts = []
             for _ in range(n_steps):
-                actions = np.asarray(agent.draw_action(obs)).reshape(env.n_envs, -1)
+                actions = np.asarray(agent.draw_action(obs)).reshape(env.n_worlds, -1)
                 obs, _, absorbing, info = env.step(actions)
                 if absorbing[world]:
                     break

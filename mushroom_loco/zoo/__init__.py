@@ -8,8 +8,8 @@ expert trajectories it was trained from, a validated ``TrajectoryDataset``).
 
     from mushroom_loco.zoo import load_policy
     policy = load_policy("a1_straight")
-    env = policy.make_env(n_envs=8, seed=0)     # a BatchedLocoEnv of its task
-    metrics = policy.evaluate(n_envs=8)         # WalkingEvaluator / TrackingEvaluator numbers
+    env = policy.make_env(n_worlds=8, seed=0)     # a BatchedLocoEnv of its task
+    metrics = policy.evaluate(n_worlds=8)         # WalkingEvaluator / TrackingEvaluator numbers
 
 ``mushroom-loco zoo`` lists the entries; ``mushroom-loco play a1_straight --video a1.mp4`` films one.
 """
@@ -82,24 +82,24 @@ class ZooPolicy:
             options["init_fraction"] = 1.0  # the file holds the start fraction only
         return options
 
-    def make_env(self, n_envs: int = 1, seed: int = 0, n_threads: int = 1):
+    def make_env(self, n_worlds: int = 1, seed: int = 0, n_threads: int = 1):
         from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
         return BatchedLocoEnv(
-            self.entry.env_name, n_envs, seed=seed, n_threads=n_threads, **self.env_options()
+            self.entry.env_name, n_worlds, seed=seed, n_threads=n_threads, **self.env_options()
         )
 
-    def evaluate(self, n_envs: int = 8, n_steps: int = 1000, seed: int = 0) -> dict[str, float]:
-        """The entry's metrics measured again, deterministic, ``n_envs`` worlds × ``n_steps``:
+    def evaluate(self, n_worlds: int = 8, n_steps: int = 1000, seed: int = 0) -> dict[str, float]:
+        """The entry's metrics measured again, deterministic, ``n_worlds`` worlds × ``n_steps``:
         ``WalkingEvaluator``'s (R, length, speed, touchdowns per foot), and for a "tracking" entry
         also ``TrackingEvaluator``'s velocity and height RMS (APEX's Table 2) on a second env."""
         from mushroom_loco.evaluation.walking import WalkingEvaluator
 
-        metrics = WalkingEvaluator(self.make_env(n_envs, seed), n_steps)(self.agent)
+        metrics = WalkingEvaluator(self.make_env(n_worlds, seed), n_steps)(self.agent)
         if self.entry.evaluator == "tracking":
             from mushroom_loco.evaluation.tracking import TrackingEvaluator
 
-            tracking = TrackingEvaluator(self.make_env(n_envs, seed), n_steps)(self.agent)
+            tracking = TrackingEvaluator(self.make_env(n_worlds, seed), n_steps)(self.agent)
             metrics.update({key: tracking[key] for key in ("vel_rms", "height_rms")})
         return metrics
 

@@ -102,10 +102,10 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
     start = time.perf_counter()
     metrics = ZooPolicy(
         ZooEntry(**{k: v for k, v in card.items() if k in ZooEntry.__dataclass_fields__})
-    ).evaluate(n_envs=n_eval_envs, n_steps=1000)
+    ).evaluate(n_worlds=n_eval_envs, n_steps=1000)
     card["metrics"] = {k: round(float(v), 4) for k, v in metrics.items()}
     card["metrics_command"] = (
-        f"mushroom_loco.zoo.load_policy({name!r}).evaluate(n_envs={n_eval_envs}) "
+        f"mushroom_loco.zoo.load_policy({name!r}).evaluate(n_worlds={n_eval_envs}) "
         f"({time.perf_counter() - start:.0f} s here)"
     )
     with atomic_path(POLICY_DIR / f"{name}.json") as tmp:

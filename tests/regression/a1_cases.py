@@ -110,7 +110,7 @@ def run_batched(case: str, actions: np.ndarray) -> dict[str, np.ndarray]:
     name, seed, _, _ = CASES[case]
     n = actions.shape[1]
     env = BatchedLocoEnv(name, n, seed=seed, **env_kwargs(case))
-    first = env.reset()
+    first, _ = env.reset()
     obs, reset_obs, rewards, absorbing, info_rows = [], [], [], [], {}
     episode_step = np.zeros(n, dtype=int)
     for action in actions:
@@ -122,7 +122,7 @@ def run_batched(case: str, actions: np.ndarray) -> dict[str, np.ndarray]:
         for key, value in info.items():
             info_rows.setdefault(key, []).append(value)
         done = a | (episode_step >= HORIZON)
-        reset_obs.append(env.reset(mask=done) if done.any() else o)
+        reset_obs.append(env.reset(mask=done)[0] if done.any() else o)
         episode_step[done] = 0
     env.close()
     out = {

@@ -33,7 +33,7 @@ def main() -> None:
     agent = BatchedPPO(
         env.info,
         PPOConfig(reward_group_weights=(0.5, 0.5)),
-        critic_obs_dim=env.core.observations["critic"].dim,
+        critic_obs_dim=env.observations["critic"].dim,
         seed=args.seed,
     )
     schedule = (
@@ -46,7 +46,7 @@ def main() -> None:
     while time.perf_counter() - start < 60 * args.minutes and runner.iteration < args.iterations:
         (log,) = runner.learn(1)
         log["wall_s"] = time.perf_counter() - start
-        log["samples_per_ended_episode"] = runner.n_steps * runner.n_envs / max(log["n_episodes"], 1)
+        log["samples_per_ended_episode"] = runner.n_steps * runner.n_worlds / max(log["n_episodes"], 1)
         rows.append({k: float(v) if np.isscalar(v) else v for k, v in log.items()})
     with open(args.out, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))

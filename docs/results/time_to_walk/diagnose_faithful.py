@@ -41,7 +41,7 @@ def rollout_pairs(env: BatchedLocoEnv, agent, n_steps: int, to_obs, deterministi
     before = to_obs(core.qpos, core.qvel, core.goal)
     pairs = []
     for _ in range(n_steps):
-        obs, _, absorbing, info = env.step(np.asarray(agent.draw_action(obs)).reshape(env.n_envs, -1))
+        obs, _, absorbing, info = env.step(np.asarray(agent.draw_action(obs)).reshape(env.n_worlds, -1))
         after = to_obs(core.qpos, core.qvel, core.goal)
         ended = np.asarray(absorbing) | np.asarray(info["timeout"])
         keep = ~ended

@@ -1,8 +1,14 @@
-"""Names of environments: ``"<EnvClass>.<task>.<control>"``, e.g. ``"UnitreeA1.straight.torque"``."""
+"""Names of environments: ``"<EnvClass>.<task>.<control>"``, e.g. ``"UnitreeA1.straight.torque"``,
+and the ``WorldPieces`` a name and options stand for (what both faces build their worlds from)."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from mushroom_loco.registry import Registry, UnknownNameError
+
+if TYPE_CHECKING:
+    from mushroom_loco.environments.core.worlds import WorldPieces
 
 
 class UnknownEnvironmentError(UnknownNameError):
@@ -19,6 +25,14 @@ def parse_env_name(name: str) -> tuple[str, list[str]]:
         )
     env_cls, *options = name.split(".")
     return env_cls, options
+
+
+def pieces_of(env_name: str, **options) -> WorldPieces:
+    """The pieces of the registered env ``env_name`` with ``options`` (the task's own, then any
+    ``WorldPieces`` field: horizon, hooks, observation_groups, ...)."""
+    env_cls, parts = parse_env_name(env_name)
+    task = ENVIRONMENTS.get(env_cls)
+    return task.pieces(**task.name_options(*parts), **options)
 
 
 def register_environment(cls: type) -> type:

@@ -1,136 +1,110 @@
-"""``LocoEnv``: a robot-agnostic mushroom-rl Environment composed of named pieces.
+"""``LocoEnv``: mushroom-rl's single-env face of one world of ``LocoWorlds``.
 
 What varies between studies (control mode, goal, absorbing check, reward groups, initial state,
-observation groups, hooks) is an object passed in. The env is the N = 1 face of ``LocoWorlds``
-(core.py), which holds the only implementation of reset and step; ``BatchedLocoEnv`` is its
-N-world face. ``LocoEnv.make(name, n_worlds=N)`` builds the core for N worlds.
+observation groups, hooks) is a piece of the ``WorldPieces`` the env is built from; a robot task
+(``tasks/``) is a subclass whose ``pieces`` classmethod returns them for its options.
+``LocoEnv.make(name, **options)`` builds a registered task; ``BatchedLocoEnv`` is the N-world face
+of the same pieces.
 """
 
 from __future__ import annotations
-
-from collections.abc import Callable
 
 import mujoco
 import numpy as np
 from mushroom_rl.core import Environment, MDPInfo
 from mushroom_rl.utils.spaces import Box
 
-from mushroom_loco.environments.core.registry import ENVIRONMENTS, parse_env_name
+from mushroom_loco.environments.core.registry import ENVIRONMENTS, UnknownEnvironmentError, parse_env_name
 from mushroom_loco.environments.core.rendering import OffscreenRenderer
 from mushroom_loco.environments.core.worlds import ActionError, LocoWorlds, WorldPieces
-from mushroom_loco.environments.mdp.control import ControlMode
-from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
-from mushroom_loco.environments.mdp.hooks import Hook
 from mushroom_loco.environments.mdp.initial_state import InitialState
-from mushroom_loco.environments.mdp.observation import DEFAULT_PARTS
-from mushroom_loco.environments.mdp.rewards import Reward
-from mushroom_loco.environments.mdp.termination import FallLimits
-from mushroom_loco.kinematics.view import StateView
-from mushroom_loco.robots import RobotSpec
 
-__all__ = ["ActionError", "LocoEnv"]
+__all__ = ["ActionError", "LocoEnv", "mdp_info_of"]
 
 
-class LocoEnv(Environment):
-    """A legged robot in MuJoCo with mushroom-rl semantics.
+def mdp_info_of(pieces: WorldPieces, observation) -> MDPInfo:
+    """mushroom-rl's ``MDPInfo`` of the pieces: unbounded observations but the goal's entries (its
+    bounds times the group's scale for it), actions within what the control mode accepts."""
+    obs_low = np.full(observation.dim, -np.inf)
+    obs_high = np.full(observation.dim, np.inf)
+    if "goal" in observation.slices:
+        scale = observation.scales.get("goal", 1.0)
+        ends = np.stack([np.asarray(pieces.goal.low) * scale, np.asarray(pieces.goal.high) * scale])
+        obs_low[observation.slices["goal"]] = ends.min(axis=0)
+        obs_high[observation.slices["goal"]] = ends.max(axis=0)
+    bound = getattr(pieces.control, "action_clip", 1.0)
+    n_joints = pieces.robot.n_joints
+    return MDPInfo(
+        Box(obs_low, obs_high),
+        Box(-bound * np.ones(n_joints), bound * np.ones(n_joints)),
+        pieces.gamma,
+        pieces.horizon,
+        dt=pieces.timestep * pieces.n_substeps,
+    )
+
+
+class TaskParts:
+    """Attribute access to a task's named parts (``WorldPieces.task_parts``: ``env.reference``,
+    ``env.tracking``, ``env.wrist_forces``, ``env.task``) for both faces."""
+
+    def __getattr__(self, name: str):
+        if name.startswith("_") or name == "core":  # unpickling: not set yet
+            raise AttributeError(name)
+        parts = self.core.pieces.task_parts
+        if name in parts:
+            return parts[name]
+        raise AttributeError(f"{type(self).__name__!r} has no attribute {name!r}")
+
+
+class LocoEnv(TaskParts, Environment):
+    """A legged robot in MuJoCo with mushroom-rl semantics: one world of ``LocoWorlds``.
 
     Args:
-        robot (RobotSpec): the robot's facts (MJCF, joints, limits);
-        control (ControlMode): maps actions in [-1, 1] to actuator commands;
-        goal (DirectionSpeedGoal): draws the episode's goal, gives the target velocity;
-        fall_limits (FallLimits): roll, pitch and absolute base-height limits of the fall check;
-        initial_state (DefaultPose | DatasetStates, None): start-state distribution (default pose);
-        reward (Reward, None): environment reward groups (none: the thesis's MDP\\R);
-        observation_parts (tuple): terms of the policy observation, see ``observation.py``;
-        observation_groups (dict, None): further groups, e.g. {"critic": (...)}, in info["obs_<g>"];
-        observation_noise (dict, None): {group: {term: std}} noise on live observations;
-        observation_scales (dict, None): {group: {term: factor}};
-        fall_contact_bodies (tuple[str, ...]): bodies whose contact with the floor is a fall;
-        terminations (tuple, ()): further absorbing conditions, callables of the step's
-            ``StateView`` returning (N,) bool (e.g. ``PoseErrorTermination``);
-        hooks (tuple[Hook, ...]): on-reset / interval / after-step pieces;
-        timestep (float, 0.001): physics step in s (1 kHz as in the thesis);
-        contact_model (str, "fast"): contact/solver settings, see ``contact_models.py``;
-        n_substeps (int, 10): physics steps per control step (100 Hz control);
-        horizon (int, 1000): episode length in control steps;
-        gamma (float, 0.99): discount factor;
-        seed (int, None): seed of world 0's random generator (world i: seed + i);
-        n_worlds (int, 1): worlds of the core; ``reset``/``step`` need 1, use ``BatchedLocoEnv`` else;
-        n_threads (int, 2): threads stepping physics when n_worlds > 1.
+        pieces (WorldPieces): robot, MDP terms, hooks, clocks (a task's ``pieces(...)``);
+        seed (int, None): seed of the world's random generator.
+
+    Subclasses are the registered robot tasks: ``UnitreeA1(task, control, seed=..., **options)``
+    builds ``UnitreeA1.pieces(task, control, **options)``.
     """
 
-    def __init__(
-        self,
-        robot: RobotSpec,
-        control: ControlMode,
-        goal: DirectionSpeedGoal,
-        fall_limits: FallLimits,
-        initial_state=None,
-        reward: Reward | None = None,
-        observation_parts: tuple[str, ...] = DEFAULT_PARTS,
-        observation_groups: dict[str, tuple[str, ...]] | None = None,
-        observation_noise: dict[str, dict[str, float]] | None = None,
-        observation_scales: dict[str, dict[str, float]] | None = None,
-        fall_contact_bodies: tuple[str, ...] = (),
-        terminations: tuple[Callable[[StateView], np.ndarray], ...] = (),
-        hooks: tuple[Hook, ...] = (),
-        timestep: float = 0.001,
-        contact_model: str = "fast",
-        n_substeps: int = 10,
-        horizon: int = 1000,
-        gamma: float = 0.99,
-        seed: int | None = None,
-        n_worlds: int = 1,
-        n_threads: int = 2,
-    ) -> None:
-        groups = {"policy": tuple(observation_parts), **(observation_groups or {})}
-        pieces = WorldPieces(
-            robot,
-            control,
-            goal,
-            fall_limits,
-            initial_state,
-            reward,
-            groups,
-            observation_noise or {},
-            tuple(hooks),
-            contact_model,
-            observation_scales or {},
-            tuple(fall_contact_bodies),
-            tuple(terminations),
-        )
-        self.core = LocoWorlds(pieces, n_worlds, timestep, n_substeps, horizon, seed, n_threads)
-        self.robot, self.control, self.goal_space = robot, control, goal
+    def __init__(self, pieces: WorldPieces, *, seed: int | None = None) -> None:
+        if not isinstance(pieces, WorldPieces):
+            raise TypeError(f"LocoEnv is built from WorldPieces (a task's pieces(...)), got {pieces!r}")
+        self.core = LocoWorlds(pieces, n_worlds=1, seed=seed, n_threads=1)
+        self.robot, self.control, self.goal_space = pieces.robot, pieces.control, pieces.goal
         self.reward_fn = self.core.reward
         self.layout, self.observation = self.core.layout, self.core.observation
         self.fall_check, self.initial_state = self.core.fall_check, self.core.initial_state
-        self._trunk_id = self.core.model.body(robot.base_body).id
-        self._foot_geom_ids = np.array([self.core.model.geom(name).id for name in robot.foot_geoms])
+        self._trunk_id = self.core.model.body(pieces.robot.base_body).id
+        self._foot_geom_ids = np.array([self.core.model.geom(name).id for name in pieces.robot.foot_geoms])
         self._renderer: OffscreenRenderer | None = None
+        super().__init__(mdp_info_of(pieces, self.observation))
 
-        obs_low = np.full(self.observation.dim, -np.inf)
-        obs_high = np.full(self.observation.dim, np.inf)
-        if "goal" in self.observation.slices:  # the goal's bounds, times the group's scale for it
-            scale = self.observation.scales.get("goal", 1.0)
-            ends = np.stack([np.asarray(goal.low) * scale, np.asarray(goal.high) * scale])
-            obs_low[self.observation.slices["goal"]] = ends.min(axis=0)
-            obs_high[self.observation.slices["goal"]] = ends.max(axis=0)
-        action_bound = getattr(control, "action_clip", 1.0)  # what the control mode accepts
-        mdp_info = MDPInfo(
-            Box(obs_low, obs_high),
-            Box(-action_bound * np.ones(robot.n_joints), action_bound * np.ones(robot.n_joints)),
-            gamma,
-            horizon,
-            dt=timestep * n_substeps,
-        )
-        super().__init__(mdp_info)
+    # tasks ---------------------------------------------------------------------------------------
+    @classmethod
+    def pieces(cls, **options) -> WorldPieces:
+        """The task's pieces for its options (robot tasks override this)."""
+        raise TypeError(f"{cls.__name__} is no registered task; build LocoEnv(WorldPieces(...))")
+
+    @classmethod
+    def name_options(cls, *parts: str) -> dict:
+        """The keyword options a registered name's parts stand for, e.g. ("straight", "torque") →
+        {"task": "straight", "control": "torque"} (robot tasks override this)."""
+        raise UnknownEnvironmentError(f"{cls.__name__} is no registered task")
+
+    @classmethod
+    def generate(cls, *parts: str, **options) -> LocoEnv:
+        """mushroom-rl's constructor by name parts: ``UnitreeA1.generate("8dir", "position")``."""
+        if "n_worlds" in options:
+            raise TypeError("LocoEnv is one world; use BatchedLocoEnv(name, n_worlds) for N worlds")
+        return cls(**cls.name_options(*parts), **options)
 
     # mushroom-rl interface -------------------------------------------------------------------
     @classmethod
     def make(cls, env_name: str, *args, **kwargs) -> LocoEnv:
         """Build a registered env from a dotted name such as ``"UnitreeA1.straight.torque"``."""
-        env_cls, options = parse_env_name(env_name)
-        return ENVIRONMENTS.get(env_cls).generate(*options, *args, **kwargs)
+        env_cls, parts = parse_env_name(env_name)
+        return ENVIRONMENTS.get(env_cls).generate(*parts, *args, **kwargs)
 
     def seed(self, seed: int | None) -> None:
         self.core.seed(seed)
@@ -138,14 +112,11 @@ class LocoEnv(Environment):
     def reset(self, state=None) -> np.ndarray:
         """Start an episode from ``state`` (an ``InitialState``, or a vector [qpos, qvel(, goal)]),
         or from a draw of the initial-state distribution when ``state`` is None."""
-        self._single_world()
         if state is not None and not isinstance(state, InitialState):
             state = self._state_from_vector(np.asarray(state, dtype=float))
-        return self.core.reset_all(states=[state])[0]
+        return self.core.reset(states=[state])[0][0]
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, dict]:
-        if self.core.n_worlds != 1:
-            self._single_world()
         action = self.core.check_action(action)
         if action.ndim != 1:
             raise ActionError(f"expected an action of shape {action.shape[-1:]}, got {action.shape}")
@@ -180,35 +151,8 @@ class LocoEnv(Environment):
         group: str = "policy",
         **fields: np.ndarray,
     ) -> np.ndarray:
-        """Observation(s) of states (batched over leading dims): what a dataset turns into. Terms
-        that read more than (qpos, qvel, goal) take it from ``fields`` (action, previous_action,
-        phase, contacts), e.g. a dataset's arrays."""
-        qpos = np.asarray(qpos, dtype=float)
-        qvel = np.asarray(qvel, dtype=float)
-        lead = qpos.shape[:-1]
-        if qpos.shape[-1] != self.layout.nq or qvel.shape[:-1] != lead or qvel.shape[-1] != self.layout.nv:
-            raise ValueError(
-                f"expected qpos (..., {self.layout.nq}) and qvel (..., {self.layout.nv}) with the same "
-                f"leading shape, got {qpos.shape} and {qvel.shape}"
-            )
-        observation = self.core.observations[group]
-        rows = int(np.prod(lead))
-        if "goal" in observation.slices:
-            if goal is None:
-                raise ValueError(
-                    f"this observation includes a goal of size {observation.goal_dim}; pass goal="
-                )
-            goal = np.broadcast_to(np.asarray(goal, dtype=float), lead + (observation.goal_dim,)).reshape(
-                rows, -1
-            )
-        extra = {
-            key: np.asarray(value).reshape((rows,) + np.shape(value)[len(lead) :])
-            for key, value in fields.items()
-        }
-        view = StateView(
-            self.layout, self.robot, self.model, qpos.reshape(rows, -1), qvel.reshape(rows, -1), goal, **extra
-        )
-        return observation(view).reshape(lead + (observation.dim,))
+        """Observation(s) of states, batched over leading dims (``LocoWorlds.obs_from_state``)."""
+        return self.core.obs_from_state(qpos, qvel, goal, group, **fields)
 
     def set_training_progress(
         self,
@@ -240,12 +184,6 @@ class LocoEnv(Environment):
     @property
     def base_height(self) -> float:
         return float(self.data.qpos[self.layout.base_pos[2]])
-
-    def _single_world(self) -> None:
-        if self.core.n_worlds != 1:
-            raise RuntimeError(
-                f"this env runs {self.core.n_worlds} worlds; step it through BatchedLocoEnv / core.step_all"
-            )
 
     def _state_from_vector(self, vector: np.ndarray) -> InitialState:
         nq, nv, ng = self.layout.nq, self.layout.nv, self.goal_space.dim

@@ -1,7 +1,9 @@
 """``LocoWorlds``: the one implementation of reset and step, for N worlds on (N, ...) arrays.
 
-``LocoEnv`` is its N = 1 case (mushroom-rl's single-env semantics) and ``BatchedLocoEnv`` its
-N-world face (mushroom-rl 2.0's ``reset_all`` / ``step_all`` with masks). Everything a world
+``LocoEnv`` is its N = 1 face (mushroom-rl's single-env semantics) and ``BatchedLocoEnv`` its
+N-world face; both are built from a task's ``WorldPieces``. ``reset(mask, states)`` and
+``step(actions, mask)`` take the same ``mask`` and return every observation group (the policy's
+as the observation, the others in ``info["obs_<group>"]``). Everything a world
 carries between steps is explicit per-world state here: episode step, goal, the last two
 actions, phase, per-term episode sums, its own random generator and, when a randomizer asks
 for it, its own ``MjModel``.
@@ -20,7 +22,7 @@ import copy
 from collections import deque
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 
 import mujoco
 import numpy as np
@@ -59,12 +61,16 @@ class ActionError(ValueError):
     """An action of the wrong shape or with NaN/inf entries."""
 
 
-@dataclass
+@dataclass(kw_only=True)
 class WorldPieces:
-    """What a study composes a robot env from (all but the robot are swappable objects).
+    """Everything a task composes its worlds from, by keyword: the robot, swappable MDP terms, and
+    the clocks. A task's ``pieces`` classmethod returns one; both faces (``LocoEnv``,
+    ``BatchedLocoEnv``) and ``LocoWorlds`` are built from it.
 
     ``observations`` maps group names to term names; "policy" is the observation the env
     returns, other groups (e.g. "critic", "discriminator") come in ``info["obs_<group>"]``.
+    ``task_parts`` names what callers look up on a built env (the task's name, its reference or
+    tracking hook, wrist forces): the faces hand them out as attributes (``env.reference``).
     """
 
     robot: RobotSpec
@@ -75,38 +81,59 @@ class WorldPieces:
     reward: Reward | None = None
     observations: dict[str, tuple[str, ...]] = field(default_factory=lambda: {"policy": DEFAULT_PARTS})
     observation_noise: dict[str, dict[str, float]] = field(default_factory=dict)
+    observation_scales: dict[str, dict[str, float]] = field(default_factory=dict)
     hooks: tuple[Hook, ...] = ()
     contact_model: str = "fast"
-    observation_scales: dict[str, dict[str, float]] = field(default_factory=dict)
     fall_contact_bodies: tuple[str, ...] = ()  # a contact of these bodies with the floor is a fall
     # absorbing conditions besides the fall, each (N,) bool of the step's view (e.g. a pose error)
     terminations: tuple[Callable[[StateView], np.ndarray], ...] = ()
+    timestep: float = 0.001  # physics step in s
+    n_substeps: int = 10  # physics steps per control step
+    horizon: int = 1000  # control steps until a time-out
+    gamma: float = 0.99
+    task_parts: dict[str, object] = field(default_factory=dict)
+
+    def with_options(self, **options) -> WorldPieces:
+        """These pieces changed by a caller's options: ``hooks`` run after the task's own,
+        ``observation_groups`` join (or replace) groups, ``observation_parts`` replaces the policy
+        group, any other field is replaced. An unknown option is a TypeError naming the valid ones."""
+        if not options:
+            return self
+        changes = dict(options)
+        valid = {f.name for f in fields(self)} - {"task_parts"}
+        valid |= {"observation_parts", "observation_groups"}
+        unknown = sorted(set(changes) - valid)
+        if unknown:
+            raise TypeError(f"unknown env options {unknown}; expected some of {sorted(valid)}")
+        observations = dict(changes.pop("observations", self.observations))
+        if "observation_parts" in changes:
+            observations["policy"] = tuple(changes.pop("observation_parts"))
+        observations.update({k: tuple(v) for k, v in (changes.pop("observation_groups", None) or {}).items()})
+        changes["observations"] = observations
+        changes["hooks"] = (*self.hooks, *tuple(changes.pop("hooks", ())))
+        for name in ("observation_noise", "observation_scales"):
+            if changes.get(name) is None:
+                changes.pop(name, None)
+        for name in ("fall_contact_bodies", "terminations"):
+            if name in changes:
+                changes[name] = tuple(changes[name])
+        return replace(self, **changes)
 
 
 class LocoWorlds:
     """N worlds of one robot task.
 
     Args:
-        pieces (WorldPieces): robot, control, goal, fall limits, initial state, reward, observation
-            groups, hooks, contact model;
+        pieces (WorldPieces): robot, MDP terms, hooks, contact model and clocks;
         n_worlds (int, 1): N;
-        timestep (float, 0.001): physics step in s;
-        n_substeps (int, 10): physics steps per control step;
-        horizon (int, 1000): control steps until a time-out;
         seed (int, None): world i draws from ``np.random.default_rng(seed + i)``;
         n_threads (int, 2): threads stepping physics (worlds are dealt round-robin to them).
     """
 
     def __init__(
-        self,
-        pieces: WorldPieces,
-        n_worlds: int = 1,
-        timestep: float = 0.001,
-        n_substeps: int = 10,
-        horizon: int = 1000,
-        seed: int | None = None,
-        n_threads: int = 2,
+        self, pieces: WorldPieces, n_worlds: int = 1, seed: int | None = None, n_threads: int = 2
     ) -> None:
+        timestep, n_substeps, horizon = pieces.timestep, pieces.n_substeps, pieces.horizon
         if n_substeps < 1 or not timestep > 0:
             raise ValueError(f"need n_substeps >= 1 and timestep > 0, got {n_substeps}, {timestep}")
         if n_worlds < 1 or n_threads < 1:
@@ -224,10 +251,11 @@ class LocoWorlds:
             self.datas.append(data)
         self._pool = ThreadPoolExecutor(self._n_pool_threads) if self._n_pool_threads > 0 else None
 
-    # mushroom-rl 2.0 vectorized interface ---------------------------------------------------
-    def reset_all(self, mask: np.ndarray | None = None, states: list | None = None) -> np.ndarray:
+    # reset and step ----------------------------------------------------------------------------
+    def reset(self, mask: np.ndarray | None = None, states: list | None = None) -> tuple[np.ndarray, dict]:
         """Start new episodes in the worlds of ``mask`` (all by default) from ``states`` (one
-        ``InitialState`` or None per reset world) or from draws; returns all policy observations."""
+        ``InitialState`` or None per reset world) or from draws. Returns (policy observations (N, d)
+        of all worlds, info with ``obs_<group>`` (N, d_g) of every other group), noise-free."""
         ids = np.arange(self.n_worlds) if mask is None else np.flatnonzero(mask)
         if states is not None and len(states) != len(ids):
             raise ValueError(f"got {len(states)} start states for {len(ids)} worlds to reset")
@@ -248,9 +276,11 @@ class LocoWorlds:
         self.reward.reset(ids)
         for hook in self.hooks:
             hook.on_reset(self, ids)
-        return self.observation(self.view())
+        view = self.view()
+        info = {f"obs_{group}": obs(view) for group, obs in self.observations.items() if group != "policy"}
+        return self.observation(view), info
 
-    def step_all(self, actions: np.ndarray, mask: np.ndarray | None = None) -> tuple:
+    def step(self, actions: np.ndarray, mask: np.ndarray | None = None) -> tuple:
         """Step the worlds of ``mask`` (all by default) with ``actions`` (N, n_act).
 
         Returns (obs (N, d), reward (N,), absorbing (N,), info of (N, ...) arrays). ``absorbing``
@@ -266,7 +296,7 @@ class LocoWorlds:
         return self.step_checked(actions, mask)
 
     def step_checked(self, actions: np.ndarray, mask: np.ndarray | None = None) -> tuple:
-        """``step_all`` for actions already validated by ``check_action`` (the single env's path)."""
+        """``step`` for actions already validated by ``check_action`` (the single env's path)."""
         if mask is None:  # all worlds: slices and cached index arrays, no fancy indexing
             active, ids, sel = self._all_active, self._all_ids, slice(None)
         else:
@@ -327,6 +357,52 @@ class LocoWorlds:
             if group != "policy":
                 info[f"obs_{group}"] = observation(view, self.rngs, stepped)
         return obs, reward, absorbing, info
+
+    def observe(self, group: str = "policy") -> np.ndarray:
+        """(N, dim) of observation group ``group`` at the worlds' current states, noise-free."""
+        if group not in self.observations:
+            raise ValueError(f"no observation group {group!r}; the env has {sorted(self.observations)}")
+        return self.observations[group](self.view())
+
+    def obs_from_state(
+        self,
+        qpos: np.ndarray,
+        qvel: np.ndarray,
+        goal: np.ndarray | None = None,
+        group: str = "policy",
+        **fields: np.ndarray,
+    ) -> np.ndarray:
+        """Observation(s) of states (batched over leading dims): what a dataset turns into. Terms
+        that read more than (qpos, qvel, goal) take it from ``fields`` (action, previous_action,
+        phase, contacts), e.g. a dataset's arrays."""
+        qpos = np.asarray(qpos, dtype=float)
+        qvel = np.asarray(qvel, dtype=float)
+        lead = qpos.shape[:-1]
+        if qpos.shape[-1] != self.layout.nq or qvel.shape[:-1] != lead or qvel.shape[-1] != self.layout.nv:
+            raise ValueError(
+                f"expected qpos (..., {self.layout.nq}) and qvel (..., {self.layout.nv}) with the same "
+                f"leading shape, got {qpos.shape} and {qvel.shape}"
+            )
+        if group not in self.observations:
+            raise ValueError(f"no observation group {group!r}; the env has {sorted(self.observations)}")
+        observation = self.observations[group]
+        rows = int(np.prod(lead))
+        if "goal" in observation.slices:
+            if goal is None:
+                raise ValueError(
+                    f"this observation includes a goal of size {observation.goal_dim}; pass goal="
+                )
+            goal = np.broadcast_to(np.asarray(goal, dtype=float), lead + (observation.goal_dim,)).reshape(
+                rows, -1
+            )
+        extra = {
+            key: np.asarray(value).reshape((rows,) + np.shape(value)[len(lead) :])
+            for key, value in fields.items()
+        }
+        view = StateView(
+            self.layout, self.robot, self.model, qpos.reshape(rows, -1), qvel.reshape(rows, -1), goal, **extra
+        )
+        return observation(view).reshape(lead + (observation.dim,))
 
     # pieces and helpers ----------------------------------------------------------------------
     def draw_episode_start(self, rng: np.random.Generator, state: InitialState | None = None) -> InitialState:

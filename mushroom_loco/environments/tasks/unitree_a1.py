@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from mushroom_loco.environments.core.registry import UnknownEnvironmentError, register_environment
 from mushroom_loco.environments.core.single import LocoEnv
+from mushroom_loco.environments.core.worlds import WorldPieces
 from mushroom_loco.environments.mdp.control import CONTROL_MODES, make_control
 from mushroom_loco.environments.mdp.foot_forces import ContactForceWindow
 from mushroom_loco.environments.mdp.goals import EIGHT_DIRECTIONS, DirectionSpeedGoal
@@ -44,9 +45,9 @@ A1_TASKS.register("8dir_any_yaw", WalkTask(directions=EIGHT_DIRECTIONS, random_y
 
 @register_environment
 class UnitreeA1(LocoEnv):
-    """The thesis's A1 environment.
+    """The thesis's A1 environment: ``UnitreeA1(task, control, seed=..., **options)``.
 
-    Args:
+    Options (``UnitreeA1.pieces``):
         task (str, "straight"): one of ``A1_TASKS``;
         control (str, "torque"): "torque" or "position";
         dataset (TrajectoryDataset, None): demonstrations to start episodes from (first 45 %
@@ -61,12 +62,21 @@ class UnitreeA1(LocoEnv):
         foot_forces (bool, False): append the thesis code's 12 foot-force features to the policy
             observation (49-D; ``foot_forces.ContactForceWindow``); the 37-D thesis observation stays
             available as the group "disc" (what its discriminator and dataset rows see);
-        **kwargs: passed to ``LocoEnv`` (horizon, gamma, seed, n_substeps, timestep, contact_model
-            ("fast" or "thesis": the thesis model's elliptic cone, impratio 100, Euler, soft feet), ...).
+        **options: ``WorldPieces`` fields (horizon, gamma, n_substeps, timestep, hooks,
+            observation_parts, contact_model ("fast" or "thesis": the thesis model's elliptic cone,
+            impratio 100, Euler, soft feet), ...).
+
+    Task parts: ``task`` (its name) and ``reference`` (the tracked ``ReferenceMotion`` or None).
     """
 
     def __init__(
-        self,
+        self, task: str = "straight", control: str = "torque", *, seed: int | None = None, **options
+    ):
+        super().__init__(self.pieces(task, control, **options), seed=seed)
+
+    @classmethod
+    def pieces(
+        cls,
         task: str = "straight",
         control: str = "torque",
         dataset=None,
@@ -75,8 +85,8 @@ class UnitreeA1(LocoEnv):
         fall_limits: FallLimits = THESIS_FALL_LIMITS,
         foot_forces: bool = False,
         reference=None,
-        **kwargs,
-    ) -> None:
+        **options,
+    ) -> WorldPieces:
         robot = get_robot("a1")
         walk = A1_TASKS.get(task)
         if control not in CONTROL_MODES:
@@ -90,42 +100,44 @@ class UnitreeA1(LocoEnv):
             initial_state = DatasetStates(dataset, fraction=init_fraction, random_yaw=walk.random_yaw)
         else:
             initial_state = DefaultPose(robot.default_qpos, robot.nv, random_yaw=walk.random_yaw)
-        self.task = task
-        self.reference = None
+        if reference is not None and (reward is not None or "observation_parts" in options):
+            raise ValueError(
+                "reference sets the rewards and the observation; pass neither reward nor observation_parts"
+            )
+        if foot_forces and "observation_parts" in options:
+            raise ValueError("pass either foot_forces=True or observation_parts, not both")
+        policy, groups, hooks = DEFAULT_PARTS, {}, ()
         env_reward = Reward(reward)
+        tracked = None
         if reference is not None:
             from mushroom_loco.environments.tasks.a1_reference import imitation_reward_groups, reference_hook
 
-            if reward is not None or "observation_parts" in kwargs:
-                raise ValueError(
-                    "reference sets the rewards and the observation; "
-                    "pass neither reward nor observation_parts"
-                )
-            self.reference = reference_hook(reference)
-            kwargs["hooks"] = (*kwargs.get("hooks", ()), self.reference)
-            kwargs["observation_parts"] = DEFAULT_PARTS + ("phase",)
-            env_reward = Reward(groups=imitation_reward_groups(self.reference))
+            tracked = reference_hook(reference)
+            hooks += (tracked,)
+            policy = DEFAULT_PARTS + ("phase",)
+            env_reward = Reward(groups=imitation_reward_groups(tracked))
         if foot_forces:
-            if "observation_parts" in kwargs:
-                raise ValueError("pass either foot_forces=True or observation_parts, not both")
-            kwargs["observation_parts"] = DEFAULT_PARTS + ("foot_forces_window",)
-            kwargs["observation_groups"] = {"disc": DEFAULT_PARTS, **(kwargs.get("observation_groups") or {})}
-            kwargs["hooks"] = (*kwargs.get("hooks", ()), ContactForceWindow())
-        super().__init__(
+            policy = DEFAULT_PARTS + ("foot_forces_window",)
+            groups["disc"] = DEFAULT_PARTS
+            hooks += (ContactForceWindow(),)
+        pieces = WorldPieces(
             robot=robot,
             control=make_control(control, robot),
             goal=DirectionSpeedGoal(walk.directions),
             fall_limits=fall_limits,
             initial_state=initial_state,
             reward=env_reward,
-            **kwargs,
+            observations={"policy": policy, **groups},
+            hooks=hooks,
+            task_parts={"task": task, "reference": tracked},
         )
+        return pieces.with_options(**options)
 
     @classmethod
-    def generate(cls, task: str = "straight", control: str = "torque", *args, **kwargs) -> UnitreeA1:
-        if args:
+    def name_options(cls, task: str = "straight", control: str = "torque", *extra: str) -> dict:
+        if extra:
             raise UnknownEnvironmentError(
                 f"expected a name 'UnitreeA1.<task>.<control>' (tasks: {', '.join(A1_TASKS.names())}; "
-                f"controls: {', '.join(sorted(CONTROL_MODES))}), got extra parts {args}"
+                f"controls: {', '.join(sorted(CONTROL_MODES))}), got extra parts {extra}"
             )
-        return cls(task, control, **kwargs)
+        return {"task": task, "control": control}

@@ -30,6 +30,7 @@ import numpy as np
 
 from mushroom_loco.environments.core.registry import UnknownEnvironmentError, register_environment
 from mushroom_loco.environments.core.single import LocoEnv
+from mushroom_loco.environments.core.worlds import WorldPieces
 from mushroom_loco.environments.mdp.commands import VelocityCommand
 from mushroom_loco.environments.mdp.control import PDControl
 from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
@@ -156,11 +157,19 @@ class UnitreeG1(LocoEnv):
         steering (dict, None): options of ``SteeringCommand`` for the steering task;
         style_weight: not here (the style reward is the runner's, ``experiments.map_g1``);
         pd_law (str, "actuator"): see ``PDControl`` ("python": explicit, slower);
-        **kwargs: passed to ``LocoEnv`` (seed, n_worlds, horizon, ...).
+        **settings: ``WorldPieces`` fields (timestep, n_substeps, horizon, ...).
+
+    Task parts: ``task``, ``reference`` (the clip's ``ReferenceMotion``), ``tracking`` (its
+    ``ReferenceTracking``, always there: the MAP metrics compare every method with it), ``tracks``
+    (whether the policy tracks it) and ``wrist_forces`` (the ``WristForces`` hook or None).
     """
 
-    def __init__(
-        self,
+    def __init__(self, task: str = "walk", *, seed: int | None = None, **options) -> None:
+        super().__init__(self.pieces(task, **options), seed=seed)
+
+    @classmethod
+    def pieces(
+        cls,
         task: str = "walk",
         clip=None,
         reference_state_init: bool = True,
@@ -170,12 +179,11 @@ class UnitreeG1(LocoEnv):
         tracking: bool | TrackingOptions = False,
         steering: dict | None = None,
         pd_law: str = "actuator",
-        **kwargs,
-    ) -> None:
+        **settings,
+    ) -> WorldPieces:
         g1_task = G1_TASKS.get(task)
-        self.task = task
         reference_clip = load_clip(clip if clip is not None else g1_task.clip)
-        reference_clip = self._at_policy_rate(reference_clip)
+        reference_clip = cls._at_policy_rate(reference_clip)
         robot = robot_for_clip(reference_clip)
         commands_from_clip = not g1_task.steering and reference_clip.goals is not None
         reference = ReferenceMotion(
@@ -203,9 +211,9 @@ class UnitreeG1(LocoEnv):
             goal = DirectionSpeedGoal(max_speed=2.0)
         else:
             goal = VelocityCommand()
-        self.wrist_forces = self._forces(forces, force_mode, force_curriculum)
-        if self.wrist_forces is not None:
-            hooks.append(self.wrist_forces)
+        wrist_forces = cls._forces(forces, force_mode, force_curriculum)
+        if wrist_forces is not None:
+            hooks.append(wrist_forces)
         groups = {"disc": DISCRIMINATOR_TERMS}
         terminations = ()
         if tracking is not False:
@@ -214,24 +222,29 @@ class UnitreeG1(LocoEnv):
             if options.max_pose_error is not None:
                 terminations = (PoseErrorTermination(options.max_pose_error),)
         groups["critic"] = policy
-        self.reference, self.tracking, self.tracks = reference, tracker, tracking is not False
-        kwargs.setdefault("timestep", PHYSICS_TIMESTEP)
-        kwargs.setdefault("n_substeps", N_SUBSTEPS)
-        kwargs.setdefault("horizon", HORIZON)
-        super().__init__(
+        pieces = WorldPieces(
             robot=robot,
             control=PDControl(robot, action_scale=ACTION_SCALE, law=pd_law, action_clip=ACTION_CLIP),
             goal=goal,
             fall_limits=G1_FALL_LIMITS,
             initial_state=DefaultPose(robot.default_qpos, robot.nv),
             reward=reward,
-            observation_parts=policy,
-            observation_groups=groups,
+            observations={"policy": policy, **groups},
             fall_contact_bodies=fall_bodies(robot),
             terminations=terminations,
             hooks=tuple(hooks),
-            **kwargs,
+            timestep=PHYSICS_TIMESTEP,
+            n_substeps=N_SUBSTEPS,
+            horizon=HORIZON,
+            task_parts={
+                "task": task,
+                "reference": reference,
+                "tracking": tracker,
+                "tracks": tracking is not False,
+                "wrist_forces": wrist_forces,
+            },
         )
+        return pieces.with_options(**settings)
 
     @staticmethod
     def _at_policy_rate(clip):
@@ -258,13 +271,13 @@ class UnitreeG1(LocoEnv):
         return WristForces(CONFIGURATIONS[forces], mode=mode, curriculum=schedule)
 
     @classmethod
-    def generate(cls, task: str = "walk", *args, **kwargs) -> UnitreeG1:
-        if args:
+    def name_options(cls, task: str = "walk", *extra: str) -> dict:
+        if extra:
             raise UnknownEnvironmentError(
                 f"expected a name 'UnitreeG1.<task>' (tasks: {', '.join(G1_TASKS.names())}), "
-                f"got extra parts {args}"
+                f"got extra parts {extra}"
             )
-        return cls(task, **kwargs)
+        return {"task": task}
 
     @classmethod
     def registered_names(cls) -> tuple[str, ...]:

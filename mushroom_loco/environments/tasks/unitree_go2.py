@@ -26,6 +26,7 @@ import numpy as np
 
 from mushroom_loco.environments.core.registry import UnknownEnvironmentError, register_environment
 from mushroom_loco.environments.core.single import LocoEnv
+from mushroom_loco.environments.core.worlds import WorldPieces
 from mushroom_loco.environments.mdp import locomotion_rewards  # noqa: F401  (registers the reward terms)
 from mushroom_loco.environments.mdp.commands import CommandResampler, VelocityCommand
 from mushroom_loco.environments.mdp.control import PDControl
@@ -189,15 +190,20 @@ class UnitreeGo2(LocoEnv):
             ``reference_next_frames`` at the end of the policy and critic observations, the group
             "disc_diff" (``REFERENCE_DIFF_TERMS``) and, unless ``max_pose_error`` is None, the
             pose-error termination; reference tasks only, and not ``gaits``;
-        observation_noise (dict, None): {group: {term: std}}; none by default;
-        **kwargs: passed to ``LocoEnv`` (seed, n_worlds, horizon, ...).
+        timestep (float, 0.005), n_substeps (int, 4): APEX's 200 Hz physics, 50 Hz policy;
+        **options: further ``WorldPieces`` fields (horizon, observation_noise ({group: {term: std}},
+            none by default), ...).
 
-    ``reference`` is the task's ``ReferenceMotion`` hook (None for ``velocity``) and ``tracking`` its
-    ``ReferenceTracking`` (None unless ``tracking``).
+    Task parts: ``task``, ``reference`` (the task's ``ReferenceMotion`` hook, None for ``velocity``)
+    and ``tracking`` (its ``ReferenceTracking``, None unless ``tracking``).
     """
 
-    def __init__(
-        self,
+    def __init__(self, task: str = "trot", *, seed: int | None = None, **options) -> None:
+        super().__init__(self.pieces(task, **options), seed=seed)
+
+    @classmethod
+    def pieces(
+        cls,
         task: str = "trot",
         reward_weights: str = "paper",
         randomization: RandomizationRanges | None = APEX_RANDOMIZATION,
@@ -208,12 +214,13 @@ class UnitreeGo2(LocoEnv):
         gait_switch_interval: float | None = None,
         discriminator_features: bool = False,
         tracking: bool | TrackingOptions = False,
-        **kwargs,
-    ) -> None:
+        timestep: float = 0.005,
+        n_substeps: int = 4,
+        **options,
+    ) -> WorldPieces:
         spec = get_robot("go2")
         spec = replace(spec, default_pose=APEX_DEFAULT_POSE)
         robot = replace(spec, default_base_height=standing_height(spec))
-        self.task = task
         go2_task = GO2_TASKS.get(task)
         reference = None
         hooks = []
@@ -243,7 +250,7 @@ class UnitreeGo2(LocoEnv):
             hooks.append(reference)
         else:
             hooks.append(CommandResampler(interval=5.0))
-        tracker = self._tracker(task, reference, tracking, reward_weights)
+        tracker = cls._tracker(task, reference, tracking, reward_weights)
         if tracker is not None:
             hooks.append(tracker)  # after the reference: it reads the advanced frame
         if randomization is not None:
@@ -262,25 +269,20 @@ class UnitreeGo2(LocoEnv):
             groups["disc_diff"] = REFERENCE_DIFF_TERMS
             if tracker.options.max_pose_error is not None:
                 terminations = (PoseErrorTermination(tracker.options.max_pose_error),)
-        self.reference, self.tracking = reference, tracker
-        kwargs.setdefault("timestep", 0.005)
-        kwargs.setdefault("n_substeps", 4)
-        kwargs.setdefault("horizon", 1000)
-        control_dt = kwargs["timestep"] * kwargs["n_substeps"]
+        control_dt = timestep * n_substeps
         if reward_weights == "deepmimic":  # APEX's task group (× dt) beside DeepMimic's per-step imitation
             task_group = scaled_by(reward_groups("paper", reference), control_dt)["task"]
             reward = Reward(groups={"task": task_group, **deepmimic_reward_groups()})
         else:
             reward = Reward(groups=scaled_by(reward_groups(reward_weights, reference), control_dt))
-        super().__init__(
+        pieces = WorldPieces(
             robot=robot,
             control=PDControl(robot, action_scale=0.25, law=pd_law, action_clip=LEGGED_GYM_ACTION_CLIP),
             goal=commands if commands is not None else VelocityCommand(),
             fall_limits=GO2_FALL_LIMITS,
             initial_state=DefaultPose(robot.default_qpos, robot.nv),
             reward=reward,
-            observation_parts=policy,
-            observation_groups=groups,
+            observations={"policy": policy, **groups},
             observation_scales={
                 "policy": {k: v for k, v in OBS_SCALES.items() if k in policy},
                 "critic": {k: v for k, v in OBS_SCALES.items() if k in critic},
@@ -288,8 +290,11 @@ class UnitreeGo2(LocoEnv):
             fall_contact_bodies=GO2_FALL_BODIES,
             terminations=terminations,
             hooks=tuple(hooks),
-            **kwargs,
+            timestep=timestep,
+            n_substeps=n_substeps,
+            task_parts={"task": task, "reference": reference, "tracking": tracker},
         )
+        return pieces.with_options(**options)
 
     @staticmethod
     def _tracker(
@@ -315,13 +320,13 @@ class UnitreeGo2(LocoEnv):
         return ReferenceTracking(reference, TrackingOptions() if tracking is True else tracking)
 
     @classmethod
-    def generate(cls, task: str = "trot", *args, **kwargs) -> UnitreeGo2:
-        if args:
+    def name_options(cls, task: str = "trot", *extra: str) -> dict:
+        if extra:
             raise UnknownEnvironmentError(
                 f"expected a name 'UnitreeGo2.<task>' (tasks: {', '.join(GO2_TASKS.names())}), "
-                f"got extra parts {args}"
+                f"got extra parts {extra}"
             )
-        return cls(task, **kwargs)
+        return {"task": task}
 
     @classmethod
     def registered_names(cls) -> tuple[str, ...]:
