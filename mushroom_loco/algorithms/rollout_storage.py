@@ -33,7 +33,8 @@ class RolloutStorage:
         if min(n_steps, n_worlds, obs_dim, critic_obs_dim, act_dim, n_groups) < 1:
             raise ValueError(
                 "RolloutStorage needs positive sizes, got "
-                f"n_steps={n_steps}, n_worlds={n_worlds}, obs_dim={obs_dim}, critic_obs_dim={critic_obs_dim}, "
+                f"n_steps={n_steps}, n_worlds={n_worlds}, obs_dim={obs_dim}, "
+                f"critic_obs_dim={critic_obs_dim}, "
                 f"act_dim={act_dim}, n_groups={n_groups}"
             )
         T, N, G = n_steps, n_worlds, n_groups

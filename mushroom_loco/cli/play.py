@@ -106,38 +106,10 @@ def main(argv: list[str], prog: str) -> int:
 
 
 def env_options_of_run(config: dict) -> dict:
-    """The env options of an APEX run's evaluation env (see ``experiments.apex``): the same PD law
-    and domain randomization as in training, pushes only if it evaluated with them. Other runs: none."""
-    if str(config.get("env_name", "")).startswith("UnitreeG1"):
-        return _map_env_options(config)
-    options = {}
-    if "pd_law" in config:
-        options["pd_law"] = config["pd_law"]
-    if config.get("randomization") is False:
-        options["randomization"] = None
-    if "eval_pushes" in config:
-        options["pushes"] = bool(config["eval_pushes"])
-    if "method" in config:  # the tracking / discriminator-feature options of the method's env
-        from mushroom_loco.experiments.apex import METHODS, method_env_options
+    """The env options of a run's evaluation env (``experiments.evaluation_envs``)."""
+    from mushroom_loco.experiments.evaluation_envs import evaluation_env_options
 
-        method = METHODS.get(config["method"])
-        options.update(method_env_options(method))
-        if method.reward_weights:
-            options["reward_weights"] = method.reward_weights
-    return options
-
-
-def _map_env_options(config: dict) -> dict:
-    """A MAP-study run's env (``experiments.map_g1``): its method's tracking, its reference clip, and
-    its training wrist forces at full strength (the curriculum's end: what the policy was trained for)."""
-    from mushroom_loco.experiments.map_g1 import METHODS, env_options
-
-    method = METHODS.get(config.get("method", "add"))
-    forces = config.get("forces", "none")
-    options = env_options(method, forces, config.get("force_mode", "constant"), None)
-    if config.get("clip"):
-        options["clip"] = config["clip"]
-    return options
+    return evaluation_env_options(config)
 
 
 def _zoo_name(checkpoint: Path) -> str | None:

@@ -13,47 +13,34 @@ samples, then evaluates the deterministic policy with the prior off (``TrackingE
 ``ExperimentRunner`` run (``agent_*.pt`` load with ``BatchedPPO.load``, weights_only).
 """
 
-import time
-from dataclasses import dataclass, replace
-from pathlib import Path
-
-import numpy as np
-import torch
+from dataclasses import replace
 
 from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
-from mushroom_loco.algorithms.adversarial import (
-    AdversarialComponent,
-    DiscriminatorConfig,
-    MotionLibrarySamples,
-    ZeroSamples,
-    preset_with_changes,
-)
-from mushroom_loco.algorithms.adversarial.batched import StateFeatures, StyleReward
+from mushroom_loco.algorithms.adversarial import DiscriminatorConfig
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
-from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.environments.mdp.randomization import APEX_RANDOMIZATION
 from mushroom_loco.evaluation.tracking import TrackingEvaluator
 from mushroom_loco.experiments.common.options import HyperParameters
-from mushroom_loco.experiments.common.runner import ExperimentRunner, check_counts
+from mushroom_loco.experiments.common.runner import check_counts
+from mushroom_loco.experiments.common.study import open_run, train_eval_envs
+from mushroom_loco.experiments.common.style import Method, reference_library, style_reward
+from mushroom_loco.experiments.common.style import discriminator_config as method_discriminator
+from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
 from mushroom_loco.registry import Registry
 
-
-@dataclass(frozen=True)
-class Method:
-    """What distinguishes APEX from its baselines: the action prior, the number of critics, and
-    where the imitation reward comes from (the env's terms, or a discriminator ``adversarial`` on
-    the observation group ``features``, K = ``n_frames`` frames per sample); ``tracking`` turns on
-    the env's reference tracking (future frames observed, pose-error termination)."""
-
-    prior: bool
-    multi_critic: bool
-    adversarial: str | None = None  # a preset of adversarial.PRESETS
-    features: str = "disc"
-    n_frames: int = 2
-    tracking: bool = False
-    reward_weights: str | None = None  # overrides the experiment's reward_weights
-
+__all__ = [
+    "METHODS",
+    "HYPER_PARAMETERS",
+    "Method",
+    "OnPolicyTrainer",
+    "discriminator_config",
+    "evaluation_env_options",
+    "experiment",
+    "method_env_options",
+    "reference_library",
+    "style_reward",
+]
 
 METHODS: Registry[Method] = Registry("APEX method")
 METHODS.register("apex", Method(prior=True, multi_critic=True))
@@ -94,90 +81,26 @@ def method_env_options(method: Method) -> dict:
 
 def discriminator_config(method: Method, hyper: dict) -> DiscriminatorConfig | None:
     """The method's preset with the ``disc_`` options that differ from their defaults applied."""
-    if method.adversarial is None:
-        return None
-    return preset_with_changes(method.adversarial, HYPER_PARAMETERS.config("disc_", hyper))
+    return method_discriminator(method, HYPER_PARAMETERS.config("disc_", hyper))
 
 
-def reference_library(core):
-    """A ``MotionLibrary`` of the env's reference clip(s), clamped at their ends (the clips are
-    not cyclic; see ``datasets.MotionLibrary``)."""
-    from mushroom_loco.datasets import MotionLibrary
-
-    hooks = [h for h in core.hooks if hasattr(h, "clips") or hasattr(h, "clip")]
-    if not hooks:
-        raise ValueError("an adversarial method needs an env with a reference clip (a Go2 reference task)")
-    clips = getattr(hooks[0], "clips", None) or (hooks[0].clip,)
-    return MotionLibrary(list(clips), loop=False)
-
-
-def style_reward(method: Method, config: DiscriminatorConfig, env, seed: int) -> StyleReward:
-    """The discriminator of an adversarial method on a batched env: AMP's positives are K-frame
-    windows of the reference clips' features by the env's own terms, ADD's the zero difference."""
-    size = env.observations[method.features].dim * method.n_frames
-    if method.features == "disc_diff":
-        positives = ZeroSamples(size)
-    else:
-        positives = MotionLibrarySamples(
-            reference_library(env.core), StateFeatures(env.core, method.features), method.n_frames
-        )
-    component = AdversarialComponent(size, config, positives)
-    # per second like every Go2 reward (APEX's weights are × dt)
-    return StyleReward(component, method.features, method.n_frames, "style", env.core.dt, seed=seed)
-
-
-class OnPolicyTrainer:
-    """An ``ExperimentRunner`` trainer around ``OnPolicyRunner``: epochs of PPO iterations, each
-    summarized as the mean of its iterations' logs, and an evaluation callable."""
-
-    agent_suffix = ".pt"
-
-    def __init__(self, runner: OnPolicyRunner, evaluator, n_iterations: int) -> None:
-        self.runner, self.evaluator, self.n_iterations = runner, evaluator, n_iterations
-
-    def train_epoch(self) -> dict:
-        start = time.perf_counter()
-        logs = self.runner.learn(self.n_iterations)
-        elapsed = time.perf_counter() - start
-        n_samples = self.n_iterations * self.runner.n_steps * self.runner.n_worlds
-        skip = ("iteration", "global_step", "n_episodes", "steps_per_s")
-        keys = [k for k in dict.fromkeys(k for log in logs for k in log) if k not in skip]
-        row = {"env_steps": n_samples, "iteration": logs[-1]["iteration"]}
-        # a discriminator trained every k-th iteration logs its keys only then
-        row.update({key: float(np.mean([log[key] for log in logs if key in log])) for key in keys})
-        row["action_prior_weight"] = logs[-1]["action_prior_weight"]
-        n_episodes = sum(log["n_episodes"] for log in logs)
-        row["train_episode_length"] = n_samples / max(n_episodes, 1)  # mean length of the episodes that ended
-        row["train_steps_per_s"] = n_samples / elapsed
-        row.update(_episode_reward_sums(self.runner.env.core))
-        return row
-
-    def evaluate(self) -> dict:
-        return self.evaluator(self.runner.agent)
-
-    def checkpoint_summary(self) -> dict:
-        return {"training_progress": self.runner.env.core.progress.state_dict()}
-
-    def save_agent(self, path: Path) -> None:
-        """The policy (``BatchedPPO.load``), and beside it the discriminator of an adversarial
-        method (``<name>_discriminator.pt``, a state dict without the replay buffer, which only
-        ``resume.pkl`` keeps: AMP's 1 M samples would make every checkpoint ~350 MB)."""
-        self.runner.agent.save(path)
-        if self.runner.style is not None:
-            from mushroom_loco.utils.files import atomic_path
-
-            with atomic_path(path.with_name(f"{path.stem}_discriminator.pt")) as tmp:
-                torch.save(self.runner.style.component.state_dict(with_replay=False), tmp)
-
-
-def _episode_reward_sums(core) -> dict[str, float]:
-    """Mean weighted per-term sums of the training episodes that ended since the last call."""
-    episodes = list(core.finished_episodes)
-    core.finished_episodes.clear()
-    return {
-        f"episode_reward_{name}": float(np.mean([e[name] for e in episodes])) if episodes else float("nan")
-        for name in core.reward.weights
-    }
+def evaluation_env_options(config: dict) -> dict:
+    """The env options of an APEX run's evaluation env, from its config.json: the same PD law and
+    domain randomization as in training, pushes only if it evaluated with them, and the method's
+    tracking / discriminator-feature options (what play, the zoo and export rebuild)."""
+    options = {}
+    if "pd_law" in config:
+        options["pd_law"] = config["pd_law"]
+    if config.get("randomization") is False:
+        options["randomization"] = None
+    if "eval_pushes" in config:
+        options["pushes"] = bool(config["eval_pushes"])
+    if "method" in config:
+        method = METHODS.get(config["method"])
+        options.update(method_env_options(method))
+        if method.reward_weights:
+            options["reward_weights"] = method.reward_weights
+    return options
 
 
 def experiment(
@@ -235,8 +158,6 @@ def experiment(
     arguments = {k: v for k, v in locals().items() if k != "options"}
     hyper, labels = HYPER_PARAMETERS.split(options)
     chosen = METHODS.get(method)
-    if best_metric not in BEST_METRICS:
-        raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
     check_counts(
         n_iterations_per_epoch=n_iterations_per_epoch,
         n_envs=n_envs,
@@ -250,43 +171,35 @@ def experiment(
         config = replace(config, reward_group_weights=(1.0,))
     disc_config = discriminator_config(chosen, hyper)
     schedule = ActionPriorSchedule(prior_kind, total_iterations=max(n_epochs, 1) * n_iterations_per_epoch)
-    runner_files = ExperimentRunner(
-        Path(results_dir) / str(seed),
-        {
-            **arguments,
-            **hyper,
-            "labels": labels,
-            **({"discriminator": disc_config.to_dict()} if disc_config else {}),
-        },
+    disc_record = {"discriminator": disc_config.to_dict()} if disc_config else {}
+    runner_files = open_run(
+        results_dir,
+        seed,
+        {**arguments, **hyper, "labels": labels, **disc_record},
         n_epochs,
         checkpoint_every,
         best_metric,
-        BEST_METRICS[best_metric],
+        BEST_METRICS,
         RESUMABLE_KEYS,
     )
     if runner_files.done:
         return runner_files.finished()
     trainer = runner_files.begin(seed, torch_threads)
     if trainer is None:
-        env_kwargs = dict(
+        env, eval_env = train_eval_envs(
+            env_name,
+            n_envs,
+            n_eval_envs,
+            seed,
+            physics_threads,
+            train_options={"pushes": pushes},
+            eval_options={"pushes": eval_pushes},
             reward_weights=chosen.reward_weights or reward_weights,
             randomization=APEX_RANDOMIZATION if randomization else None,
             pd_law=pd_law,
+            **method_env_options(chosen),
         )
-        env_kwargs.update(method_env_options(chosen))
-        env = BatchedLocoEnv(
-            env_name, n_envs, seed=seed, n_threads=physics_threads, pushes=pushes, **env_kwargs
-        )
-        eval_env = BatchedLocoEnv(
-            env_name,
-            n_eval_envs,
-            seed=seed + 100_000,
-            n_threads=physics_threads,
-            pushes=eval_pushes,
-            **env_kwargs,
-        )
-        critic_dim = env.observations["critic"].dim
-        agent = BatchedPPO(env.info, config, critic_obs_dim=critic_dim, seed=seed)
+        agent = BatchedPPO(env.info, config, critic_obs_dim=env.observations["critic"].dim, seed=seed)
         style = style_reward(chosen, disc_config, env, seed) if disc_config else None
         groups = (STYLE_GROUPS if style else REWARD_GROUPS) if chosen.multi_critic else None
         runner = OnPolicyRunner(

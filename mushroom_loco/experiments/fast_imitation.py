@@ -32,10 +32,11 @@ from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.environments.mdp.observation import DEFAULT_PARTS
 from mushroom_loco.evaluation.walking import WalkingEvaluator, gait_statistics
-from mushroom_loco.experiments.apex import OnPolicyTrainer
+from mushroom_loco.experiments.common.demonstrations import demonstrations_for
 from mushroom_loco.experiments.common.options import HyperParameters
-from mushroom_loco.experiments.common.runner import ExperimentRunner, check_counts, write_json
-from mushroom_loco.experiments.imitation import demonstrations_for
+from mushroom_loco.experiments.common.runner import check_counts, write_json
+from mushroom_loco.experiments.common.study import open_run, train_eval_envs
+from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
 
 # the state-only members of the GAIL family and AMP: their presets (adversarial.PRESETS)
 ALGORITHMS = {"GAILfO": False, "VAILfO": True, "AMP": False, "AMP_BCE": False}  # name -> variational
@@ -142,8 +143,6 @@ def experiment(
     hyper, labels = HYPER_PARAMETERS.split(options)
     if algorithm not in ALGORITHMS and algorithm != TRACKING:
         raise ValueError(f"unknown algorithm {algorithm!r}; expected one of {[*ALGORITHMS, TRACKING]}")
-    if best_metric not in BEST_METRICS:
-        raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
     if not np.isfinite(style_scale) or style_scale <= 0:
         raise ValueError(f"style_scale must be a finite number > 0, got {style_scale}")
     if not isinstance(disc_frames, int) or disc_frames < 2:
@@ -177,18 +176,15 @@ def experiment(
     disc_config = (
         None if tracking else preset_with_changes(algorithm, HYPER_PARAMETERS.config("disc_", hyper))
     )
-    runner_files = ExperimentRunner(
-        Path(results_dir) / str(seed),
-        {
-            **arguments,
-            **hyper,
-            "labels": labels,
-            **({"discriminator": disc_config.to_dict()} if disc_config else {}),
-        },
+    disc_record = {"discriminator": disc_config.to_dict()} if disc_config else {}
+    runner_files = open_run(
+        results_dir,
+        seed,
+        {**arguments, **hyper, "labels": labels, **disc_record},
         n_epochs,
         checkpoint_every,
         best_metric,
-        BEST_METRICS[best_metric],
+        BEST_METRICS,
         RESUMABLE_KEYS,
     )
     if runner_files.done:
@@ -218,10 +214,7 @@ def experiment(
                         float(air_time_reward),
                         {"threshold": AIR_TIME_THRESHOLD},
                     )
-        env = BatchedLocoEnv(env_name, n_envs, seed=seed, n_threads=physics_threads, **env_kwargs)
-        eval_env = BatchedLocoEnv(
-            env_name, n_eval_envs, seed=seed + 100_000, n_threads=physics_threads, **env_kwargs
-        )
+        env, eval_env = train_eval_envs(env_name, n_envs, n_eval_envs, seed, physics_threads, **env_kwargs)
         group = "disc"
         agent = BatchedPPO(env.info, ppo_config, seed=seed)
         if bc_epochs > 0:
@@ -249,9 +242,9 @@ def expert_windows(env: BatchedLocoEnv, dataset, group: str, n_frames: int = 2) 
     """Windows of ``n_frames`` consecutive rows of ``group`` within each trajectory, oldest first
     ((s, s') for 2): the discriminator's positives (the dataset is at the env's control rate, or
     an error says so)."""
-    if abs(dataset.dt - env.core.dt) > 1e-9:
+    if abs(dataset.dt - env.dt) > 1e-9:
         raise ValueError(
-            f"the demonstrations are at dt = {dataset.dt} s, the env steps {env.core.dt} s; resample them"
+            f"the demonstrations are at dt = {dataset.dt} s, the env steps {env.dt} s; resample them"
         )
     rows = env.obs_from_state(
         dataset.qpos,

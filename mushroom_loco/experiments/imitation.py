@@ -11,9 +11,6 @@ see ``best.json``), ``state.json`` and ``resume.pkl`` (where and how to resume e
 (``ExperimentRunner``).
 """
 
-from pathlib import Path
-
-import numpy as np
 from mushroom_rl.core import Core
 
 from mushroom_loco.algorithms import (
@@ -30,19 +27,13 @@ from mushroom_loco.algorithms import (
 from mushroom_loco.algorithms.adversarial import preset_with_changes
 from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig
 from mushroom_loco.algorithms.vector_core import VectorCore, check_step_counts
-from mushroom_loco.datasets import load_dataset, save_dataset
 from mushroom_loco.environments import LocoEnv
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
-from mushroom_loco.environments.mdp.goals import EIGHT_DIRECTIONS
-from mushroom_loco.evaluation.metrics import episode_metrics
+from mushroom_loco.experiments.common.demonstrations import demonstrations_for
 from mushroom_loco.experiments.common.options import HyperParameters
-from mushroom_loco.experiments.common.runner import (
-    ExperimentRunner,
-    check_counts,
-    read_last_metrics,
-    read_metrics,
-)
-from mushroom_loco.expert_generation.pipeline import GenerationConfig, generate
+from mushroom_loco.experiments.common.runner import check_counts, read_last_metrics, read_metrics
+from mushroom_loco.experiments.common.study import open_run
+from mushroom_loco.experiments.common.trainers import ImitationTrainer
 from mushroom_loco.registry import Registry
 
 __all__ = [
@@ -58,7 +49,7 @@ __all__ = [
 ALGORITHMS: Registry[type[AdversarialImitation]] = Registry("algorithm")
 for _algo in (GAIL, GAILfO, VAIL, VAILfO, AMP, AMP_BCE):
     ALGORITHMS.register(_algo.__name__, _algo)
-BEST_METRICS = ("R_stochastic", "R_deterministic")
+BEST_METRICS = {"R_stochastic": "max", "R_deterministic": "max"}
 
 # The experiment's hyper-parameters are the fields of these configs, as keyword arguments
 # ``<prefix><field>`` (tuples as comma-separated strings, e.g. policy_actor_hidden="512,256");
@@ -157,8 +148,6 @@ def experiment(
     policy_config, disc_config = (HYPER_PARAMETERS.config(prefix, hyper) for prefix in ("policy_", "disc_"))
     algo = ALGORITHMS.get(algorithm)
     disc_config = preset_with_changes(algo.preset, disc_config)
-    if best_metric not in BEST_METRICS:
-        raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
     check_counts(
         n_epochs=n_epochs,
         n_steps_per_epoch=n_steps_per_epoch,
@@ -171,12 +160,14 @@ def experiment(
     )
     # every epoch's steps in whole fits of whole batch steps (mushroom-rl's Core would drop a remainder)
     check_step_counts(n_steps_per_epoch, n_steps_per_fit, n_envs, steps_name="n_steps_per_epoch")
-    runner = ExperimentRunner(
-        Path(results_dir) / str(seed),
+    runner = open_run(
+        results_dir,
+        seed,
         {**arguments, **hyper, "labels": labels, "discriminator": disc_config.to_dict()},
         n_epochs,
         checkpoint_every,
         best_metric,
+        BEST_METRICS,
     )
     if runner.done:
         return runner.finished()
@@ -186,7 +177,7 @@ def experiment(
             env_name, dataset_path, expert_backend, expert_samples, expert_noise_seeds, seed, runner.run_dir
         )
         env_options = {"foot_forces": True} if foot_forces else {}
-        env, core_env = _make_envs(env_name, dataset, n_envs, seed, env_options)
+        env = _make_env(env_name, dataset, n_envs, seed, env_options)
         if not algo.state_only and dataset.action_mode != env.control.name:
             raise ValueError(
                 f"{algorithm} imitates actions, but the demonstrations hold {dataset.action_mode!r} "
@@ -202,66 +193,9 @@ def experiment(
         )
         obs_mask = env.observation.mask(env.core.observations["disc"].parts) if foot_forces else None
         agent = algo(env.info, demos, policy_config, disc_config, obs_mask=obs_mask, seed=seed)
-        core = VectorCore(agent, core_env) if n_envs > 1 else Core(agent, core_env)
+        core = VectorCore(agent, env) if n_envs > 1 else Core(agent, env)
         trainer = ImitationTrainer(agent, env, core, n_steps_per_epoch, n_steps_per_fit, n_eval_episodes)
     return runner.run(trainer, log=_log)
-
-
-class ImitationTrainer:
-    """The ``ExperimentRunner`` trainer of the thesis study: mushroom-rl's ``Core`` (one world) or
-    our ``VectorCore`` learns for an epoch, then both policies (stochastic and deterministic) are
-    evaluated with the thesis's metrics; the discriminator's statistics of the epoch's fits follow."""
-
-    agent_suffix = ".msh"
-
-    def __init__(
-        self, agent, env: LocoEnv, core, n_steps_per_epoch: int, n_steps_per_fit: int, n_eval_episodes: int
-    ):
-        self.agent, self.env, self.core = agent, env, core
-        self.n_steps_per_epoch, self.n_steps_per_fit = n_steps_per_epoch, n_steps_per_fit
-        self.n_eval_episodes = n_eval_episodes
-        self.env_steps = 0
-        self._fits_before = 0
-
-    def __getstate__(self) -> dict:
-        """Everything but mushroom-rl's ``Core`` (it holds lambdas and no state across ``learn``
-        calls: each starts new episodes), rebuilt on load around the same agent and env."""
-        state = self.__dict__.copy()
-        if isinstance(self.core, Core):
-            state["core"] = ("Core", self.core.mdp)
-        return state
-
-    def __setstate__(self, state: dict) -> None:
-        if isinstance(state["core"], tuple):
-            state["core"] = Core(state["agent"], state["core"][1])
-        self.__dict__.update(state)
-
-    def train_epoch(self) -> dict:
-        progress = self.env.core.progress
-        self._fits_before = len(self.agent.fit_log)
-        self.core.learn(n_steps=self.n_steps_per_epoch, n_steps_per_fit=self.n_steps_per_fit, quiet=True)
-        self.env_steps += self.n_steps_per_epoch
-        progress.global_step = self.env_steps  # Core (one world) does not count steps itself
-        progress.iteration += len(self.agent.fit_log) - self._fits_before
-        return {"env_steps": self.n_steps_per_epoch, **_episode_reward_sums(self.env.core)}
-
-    def evaluate(self) -> dict:
-        row = {}
-        for mode in ("stochastic", "deterministic"):
-            self.agent.deterministic = mode == "deterministic"
-            data, info = self.core.evaluate(n_episodes=self.n_eval_episodes, quiet=True, get_env_info=True)
-            metrics = episode_metrics(data, info, self.env.info.gamma)
-            row.update({f"{key}_{mode}": value for key, value in metrics.items()})
-        self.agent.deterministic = False
-        self.env.core.finished_episodes.clear()  # evaluation episodes are not training episodes
-        row.update(_discriminator_stats(self.agent.fit_log[self._fits_before :]))
-        return row
-
-    def checkpoint_summary(self) -> dict:
-        return {"training_progress": self.env.core.progress.state_dict()}
-
-    def save_agent(self, path: Path) -> None:
-        self.agent.save(path)
 
 
 def _log(row: dict) -> str:
@@ -271,59 +205,11 @@ def _log(row: dict) -> str:
     )
 
 
-def demonstrations_for(
-    env_name: str, dataset_path: str, backend: str, samples: int, noise_seeds: int, seed: int, run_dir: Path
-):
-    """The run's demonstrations: a given file, the run's own expert.npz of an earlier start, or
-    freshly generated by the MPC expert for the task's directions (then saved as expert.npz)."""
-    robot_env = LocoEnv.make(env_name)
-    if dataset_path:
-        return load_dataset(dataset_path, robot=robot_env.robot)
-    if (run_dir / "expert.npz").exists():  # generated before a restart
-        return load_dataset(run_dir / "expert.npz", robot=robot_env.robot)
-    task = env_name.split(".")[1]
-    directions = (0.0,) if task == "straight" else EIGHT_DIRECTIONS
-    dataset, _ = generate(
-        GenerationConfig(
-            robot=robot_env.robot.name,
-            backend=backend,
-            directions=directions,
-            samples_per_trajectory=samples,
-            n_noise_seeds=noise_seeds,
-            seed=seed,
-        ),
-        quiet=True,
-    )
-    save_dataset(dataset, run_dir / "expert.npz")
-    return dataset
-
-
-def _make_envs(env_name: str, dataset, n_envs: int, seed: int, options: dict):
+def _make_env(env_name: str, dataset, n_envs: int, seed: int, options: dict):
+    """One ``LocoEnv`` for mushroom-rl's ``Core``, or N batched worlds for ``VectorCore``."""
     if n_envs > 1:
-        batched = BatchedLocoEnv(env_name, n_envs, seed=seed, dataset=dataset, **options)
-        return batched.env, batched
-    env = LocoEnv.make(env_name, dataset=dataset, seed=seed, **options)
-    return env, env
-
-
-def _episode_reward_sums(core) -> dict[str, float]:
-    """Mean weighted per-term sums of the episodes that ended since the last call (then forgotten)."""
-    episodes = list(core.finished_episodes)
-    core.finished_episodes.clear()
-    names = core.reward.weights
-    return {
-        f"episode_reward_{name}": float(np.mean([e[name] for e in episodes])) if episodes else float("nan")
-        for name in names
-    }
-
-
-def _discriminator_stats(fit_logs: list[dict]) -> dict[str, float]:
-    keys = ("disc_loss", "disc_acc_expert", "disc_acc_policy", "disc_kl", "beta", "imitation_reward")
-    stats = {}
-    for key in keys:
-        values = [log[key] for log in fit_logs if key in log]
-        stats[key] = float(np.mean(values)) if values else float("nan")
-    return stats
+        return BatchedLocoEnv(env_name, n_envs, seed=seed, dataset=dataset, **options)
+    return LocoEnv.make(env_name, dataset=dataset, seed=seed, **options)
 
 
 HYPER_PARAMETERS.expose(experiment)

@@ -23,9 +23,11 @@ from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.evaluation.map_metrics import MapEvaluator
-from mushroom_loco.experiments.apex import Method, OnPolicyTrainer, discriminator_config, style_reward
 from mushroom_loco.experiments.common.options import HyperParameters
-from mushroom_loco.experiments.common.runner import ExperimentRunner, check_counts
+from mushroom_loco.experiments.common.runner import check_counts
+from mushroom_loco.experiments.common.study import open_run, train_eval_envs
+from mushroom_loco.experiments.common.style import Method, discriminator_config, style_reward
+from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
 from mushroom_loco.registry import Registry
 from mushroom_loco.utils.files import atomic_path
 
@@ -65,7 +67,7 @@ class MapTrainer(OnPolicyTrainer):
 
     def train_epoch(self) -> dict:
         row = super().train_epoch()
-        forces = getattr(self.runner.env.env, "wrist_forces", None)
+        forces = getattr(self.runner.env, "wrist_forces", None)
         if forces is not None:
             scale = np.abs(forces.current_scale(self.runner.env.core)).max(axis=0)
             row.update({f"force_scale_{axis}": float(v) for axis, v in zip("xyz", scale)})
@@ -77,6 +79,16 @@ def env_options(method: Method, forces: str, force_mode: str, curriculum) -> dic
     options = {"tracking": True} if method.tracking else {}
     if forces != "none":
         options.update(forces=forces, force_mode=force_mode, force_curriculum=curriculum)
+    return options
+
+
+def evaluation_env_options(config: dict) -> dict:
+    """A MAP-study run's env from its config.json: its method's tracking, its reference clip, and its
+    training wrist forces at full strength (the curriculum's end: what the policy was trained for)."""
+    method = METHODS.get(config.get("method", "add"))
+    options = env_options(method, config.get("forces", "none"), config.get("force_mode", "constant"), None)
+    if config.get("clip"):
+        options["clip"] = config["clip"]
     return options
 
 
@@ -160,8 +172,6 @@ def experiment(
     arguments = {k: v for k, v in locals().items() if k != "options"}
     hyper, labels = HYPER_PARAMETERS.split(options)
     chosen = METHODS.get(method)
-    if best_metric not in BEST_METRICS:
-        raise ValueError(f"unknown best_metric {best_metric!r}; expected one of {list(BEST_METRICS)}")
     check_counts(
         n_iterations_per_epoch=n_iterations_per_epoch,
         n_envs=n_envs,
@@ -174,15 +184,15 @@ def experiment(
     config = HYPER_PARAMETERS.config("ppo_", hyper)
     if steering and config.reward_group_weights == MAP_PPO.reward_group_weights:  # left at its default
         config = replace(config, reward_group_weights=(1.0, float(style_weight)))
-    disc_config = discriminator_config(chosen, hyper)
-    run_dir = Path(results_dir) / str(seed)
-    runner_files = ExperimentRunner(
-        run_dir,
+    disc_config = discriminator_config(chosen, HYPER_PARAMETERS.config("disc_", hyper))
+    runner_files = open_run(
+        results_dir,
+        seed,
         {**arguments, **hyper, "labels": labels, "discriminator": disc_config.to_dict()},
         n_epochs,
         checkpoint_every,
         best_metric,
-        BEST_METRICS[best_metric],
+        BEST_METRICS,
         RESUMABLE_KEYS,
     )
     env_kwargs = env_options(chosen, forces, force_mode, (force_start, force_ramp))
@@ -192,19 +202,19 @@ def experiment(
         return runner_files.finished()
     trainer = runner_files.begin(seed, torch_threads)
     if trainer is None:
-        env = BatchedLocoEnv(env_name, n_envs, seed=seed, n_threads=physics_threads, **env_kwargs)
-        eval_kwargs = {k: v for k, v in env_kwargs.items() if not k.startswith("force")}
-        eval_env = BatchedLocoEnv(
-            env_name, n_eval_envs, seed=seed + 100_000, n_threads=physics_threads, **eval_kwargs
+        shared = {k: v for k, v in env_kwargs.items() if not k.startswith("force")}
+        forces_only = {k: v for k, v in env_kwargs.items() if k.startswith("force")}
+        env, eval_env = train_eval_envs(
+            env_name, n_envs, n_eval_envs, seed, physics_threads, train_options=forces_only, **shared
         )
         agent = BatchedPPO(env.info, config, critic_obs_dim=env.observations["critic"].dim, seed=seed)
-        style = style_reward(chosen, disc_config, env, seed)
-        style.reward_weight = 1.0  # per control step: MAP's rewards are not per second
+        # per control step: MAP's rewards are not per second
+        style = style_reward(chosen, disc_config, env, seed, weight=1.0)
         groups = ("task", "style") if steering else ("style",)
         runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=groups, style=style)
         trainer = MapTrainer(runner, MapEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
     result = runner_files.run(trainer, log=_log)
-    _test_forces(run_dir, env_name, env_kwargs, n_eval_envs, n_eval_steps, seed, physics_threads)
+    _test_forces(runner_files.run_dir, env_name, env_kwargs, n_eval_envs, n_eval_steps, seed, physics_threads)
     return result
 
 

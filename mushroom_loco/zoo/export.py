@@ -52,8 +52,8 @@ def start_states(dataset, fraction: float = START_FRACTION, stride: int = START_
 
 def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 16) -> dict:
     from mushroom_loco.algorithms import BatchedPPO
-    from mushroom_loco.cli.play import env_options_of_run
     from mushroom_loco.datasets import save_dataset
+    from mushroom_loco.experiments.evaluation_envs import evaluation_env_options
 
     config = json.loads((run_dir / "config.json").read_text())
     best = json.loads((run_dir / "best.json").read_text())
@@ -64,7 +64,7 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
     card = {
         "name": name,
         "env_name": env_name,
-        "env_options": env_options_of_run(config),
+        "env_options": evaluation_env_options(config),
         "evaluator": "tracking" if env_name.startswith("UnitreeGo2") else "walking",
         "description": description,
     }

@@ -50,6 +50,7 @@ class BatchedLocoEnv(TaskParts):
         self.n_worlds = int(n_worlds)
         self.robot, self.control, self.goal_space = pieces.robot, pieces.control, pieces.goal
         self.layout, self.observations = self.core.layout, self.core.observations
+        self.observation = self.core.observation  # the policy group
         self.info: MDPInfo = mdp_info_of(pieces, self.core.observation)
 
     @property
