@@ -1,4 +1,4 @@
-"""The thesis's experiment grids (seed 002, chapter 5) over 5 seeds with experiment_launcher.
+"""The thesis's experiment grids (chapter 5) over 5 seeds with experiment_launcher.
 
     python launchers/a1_irl/launcher.py --grid all --local            # joblib on this machine
     python launchers/a1_irl/launcher.py --grid all                    # write + sbatch SLURM scripts

@@ -1,4 +1,4 @@
-"""The APEX study on the Unitree Go2 (seed 000: Table 2 and appendix A.6) over 5 seeds.
+"""The APEX study on the Unitree Go2 (Table 2 and appendix A.6) over 5 seeds.
 
     python launchers/apex_go2/launcher.py --grid table2 --local --n_parallel 2   # joblib here
     python launchers/apex_go2/launcher.py --grid all                             # write + sbatch SLURM

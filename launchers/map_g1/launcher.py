@@ -1,4 +1,4 @@
-"""The MAP study on the Unitree G1 (seed 001: Table 1, Figures 1-2 and 7) over 5 seeds.
+"""The MAP study on the Unitree G1 (Table 1, Figures 1-2 and 7) over 5 seeds.
 
     python launchers/map_g1/launcher.py --grid forces --local --n_parallel 2     # joblib here
     python launchers/map_g1/launcher.py --grid all                               # write + sbatch SLURM

@@ -1,4 +1,4 @@
-"""APEX's decaying action prior (seed 000, section 2.1): the weight w of the prior torque
+"""APEX's decaying action prior (section 2.1): the weight w of the prior torque
 w·kp(q_ref − q) over training, as a function of the *fraction* of training done.
 
 The APEX authors' code runs 4096 worlds × 24 steps per iteration for 1000 iterations and decays

@@ -64,7 +64,7 @@ class VariationalDiscriminator(nn.Module):
     """Encoder → (μ, log σ²) → z ~ N(μ, σ²) → linear decoder → logit.
 
     Loss term β (E[KL(q(z|x) ‖ N(0, I))] − I_c); after each step
-    β ← max(0, β + lr_β (KL − I_c)) (seed 002, eq. 3.6). Rewards use z = μ (``sample=False``).
+    β ← max(0, β + lr_β (KL − I_c)) (the thesis, eq. 3.6). Rewards use z = μ (``sample=False``).
     """
 
     def __init__(

@@ -3,7 +3,7 @@ typed hyper-parameters, with state that saves and loads under ``torch.load(weigh
 
 mushroom-rl 1.10.1 pickles whole optimizers in ``Agent.save``, which torch ≥ 2.6 refuses to
 load; here only state dicts and tensors are stored, and the agent is rebuilt from its config.
-Defaults follow the thesis (seed 002): TRPO, max KL 5e-3, 25 CG steps, entropy 1e-3,
+Defaults follow the thesis: TRPO, max KL 5e-3, 25 CG steps, entropy 1e-3,
 networks [512, 256], critic lr 1e-4, GAE λ 0.95.
 """
 

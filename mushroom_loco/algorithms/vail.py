@@ -2,7 +2,7 @@
 
 Peng et al., "Variational Discriminator Bottleneck: Improving Imitation Learning, Inverse RL,
 and GANs by Constraining Information Flow", ICLR 2019; the fO variant encodes (s, s')
-(seed 002, 3.5).
+(the thesis, 3.5).
 """
 
 from mushroom_loco.algorithms.gail import AdversarialImitation

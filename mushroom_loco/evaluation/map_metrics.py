@@ -1,4 +1,4 @@
-"""The MAP study's metrics (seed 001, Table 1 and section 4) of a deployed G1 policy against its
+"""The MAP study's metrics (Table 1 and section 4) of a deployed G1 policy against its
 time-aligned reference: episode length, body-position error, pose (joint) error, root position and
 velocity error, end-effector (feet and hands) error; for the steering task also the velocity and
 heading errors against the command.

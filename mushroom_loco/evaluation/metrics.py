@@ -1,6 +1,6 @@
 """Episode metrics from a mushroom-rl dataset and the env's ``info`` lists.
 
-R (thesis, seed 002, eq. 5.1): Σ_t exp(−‖v* − v_t‖²) over an episode of at most 1000 steps
+R (thesis, eq. 5.1): Σ_t exp(−‖v* − v_t‖²) over an episode of at most 1000 steps
 (1000 = perfect tracking for the whole horizon); also the mean episode length and J, the mean
 discounted return of the dataset's rewards.
 """

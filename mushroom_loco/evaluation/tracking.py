@@ -1,4 +1,4 @@
-"""Tracking metrics of a deployed policy (APEX, seed 000, Table 2): velocity RMS error against the
+"""Tracking metrics of a deployed policy (APEX, Table 2): velocity RMS error against the
 command and base-height RMS error against the reference, measured with the action prior off.
 
 ``TrackingEvaluator`` runs the deterministic policy on its own batched env for a fixed number of

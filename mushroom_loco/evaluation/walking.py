@@ -1,4 +1,4 @@
-"""Does it walk? The thesis's R (seed 002, eq. 5.1) beside what R cannot see.
+"""Does it walk? The thesis's R (eq. 5.1) beside what R cannot see.
 
 R = Σ_t exp(−‖v* − v_t‖²) over at most 1000 steps; a robot that stays put on the straight task
 still scores 1000·exp(−0.51²) ≈ 771, so R is reported with the forward speed along the goal

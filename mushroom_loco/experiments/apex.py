@@ -1,4 +1,4 @@
-"""The APEX study (seed 000): multi-critic PPO with a decaying action prior on the Go2, against
+"""The APEX study: multi-critic PPO with a decaying action prior on the Go2, against
 motion imitation (same rewards and critics, no prior), the single-critic ablation (appendix
 A.6), and the adversarial baselines on the same clips, DR and task/regularization rewards: AMP
 (least squares; MimicKit's BCE form) and ADD (MimicKit's tracking form: reference − agent

@@ -1,5 +1,5 @@
 """The GAIL family from observation on many worlds: our fast configuration of the thesis study
-(seed 002) — ``BatchedPPO`` on N batched A1 worlds with the adversarial component as its only
+ — ``BatchedPPO`` on N batched A1 worlds with the adversarial component as its only
 reward, instead of TRPO on one world.
 
     python -m mushroom_loco.experiments.fast_imitation --env_name UnitreeA1.straight.torque --seed 0

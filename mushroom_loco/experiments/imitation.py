@@ -1,4 +1,4 @@
-"""The thesis's experiment (seed 002, chapter 5) as one function for experiment_launcher:
+"""The thesis's experiment (chapter 5) as one function for experiment_launcher:
 adversarial imitation (GAIL, GAILfO, VAIL, VAILfO on TRPO or PPO) of MPC demonstrations on the
 A1, evaluated every epoch with the thesis's metrics, checkpointed and resumable.
 
@@ -131,7 +131,7 @@ def experiment(
             the discriminator keeps seeing the 37-D part, as there;
         checkpoint_every: epochs between checkpoints (agent_epoch_<E>.msh and the resume point);
         best_metric: the metrics.csv column that picks agent_best.msh (R_stochastic: the thesis's
-            choice, seed 002 5.1 "we only evaluate the stochastic policies"; R_deterministic is the
+            choice, 5.1 "we only evaluate the stochastic policies"; R_deterministic is the
             alternative);
         torch_threads: torch's intra-op threads;
         seed: seed of torch, numpy and the worlds' generators; the run writes <results_dir>/<seed>/;

@@ -1,4 +1,4 @@
-"""The MAP study (seed 001): AMP and ADD on the G1 walking in the box-carrying pose under wrist
+"""The MAP study: AMP and ADD on the G1 walking in the box-carrying pose under wrist
 forces with a curriculum, and ADD on a steering task; one experiment function for
 experiment_launcher.
 

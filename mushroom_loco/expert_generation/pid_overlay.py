@@ -1,4 +1,4 @@
-"""The thesis's PID overlay (seed 002, 4.2): a world-frame velocity command is integrated into a
+"""The thesis's PID overlay (4.2): a world-frame velocity command is integrated into a
 desired pose (x, y from the start, yaw held at the start yaw); PIDs on x, y and yaw give the
 world-frame correction, which is rotated into the body frame and clipped to the speed ellipse.
 The MPC below it interprets commands in the body frame and drifts; the overlay makes the robot

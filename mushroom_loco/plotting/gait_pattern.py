@@ -1,4 +1,4 @@
-"""Gait patterns of a multi-gait policy (APEX, seed 000, Figure 4): foot contacts over time while φ
+"""Gait patterns of a multi-gait policy (APEX, Figure 4): foot contacts over time while φ
 is held in each gait's interval, and contact statistics that let a reader check a gait by numbers.
 
 ``gait_pattern`` rolls out the deterministic policy with the action prior off (deployment) once per

@@ -22,7 +22,7 @@ STATISTICS = ("once", "every_fit")
 @dataclass(frozen=True)
 class DiscriminatorConfig:
     """Hyper-parameters of the adversarial component; the defaults are the thesis's GAIL family
-    (seed 002) with the two fixes of issue 14 (``clip_actions``, ``statistics="once"``). The
+    with the two fixes of issue 14 (``clip_actions``, ``statistics="once"``). The
     discriminator's strength is set by ``fit_every`` (update ratio), ``n_epochs`` and ``max_steps``
     (steps per update) and ``grad_penalty``; a cap of 4 steps per 2000-sample fit made GAIL on the
     point mass *worse* (too weak a discriminator: score 0.3-0.4 instead of 1.0 over 144 k steps),

@@ -1,6 +1,6 @@
 """The adversarial methods as named value sets of ``DiscriminatorConfig``.
 
-  GAIL, GAILfO, VAIL, VAILfO  the thesis's discriminator (seed 002): BCE + 1e-3 entropy,
+  GAIL, GAILfO, VAIL, VAILfO  the thesis's discriminator: BCE + 1e-3 entropy,
                                −log(1 − D); the VAIL pair adds the bottleneck (agent class)
   AMP                          least squares (Peng 2021; AMP_for_hardware): D(expert) → +1,
                                D(agent) → −1, gradient penalty 10 on expert samples, reward
@@ -65,7 +65,7 @@ _MIMICKIT = dict(
 )
 PRESETS.register("AMP_BCE", replace(_THESIS, **_MIMICKIT, grad_penalty=5.0, replay_size=200_000))
 PRESETS.register("ADD", replace(_THESIS, **_MIMICKIT, grad_penalty=2.0, normalizer="mean_abs"))
-# MAP (seed 001, section 4) weakens MimicKit's AMP discriminator for the G1: gradient penalty 0.5
+# MAP (section 4) weakens MimicKit's AMP discriminator for the G1: gradient penalty 0.5
 PRESETS.register("MAP_AMP", replace(PRESETS.get("AMP_BCE"), grad_penalty=0.5))
 
 

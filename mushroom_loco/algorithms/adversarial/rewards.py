@@ -1,6 +1,6 @@
 """Style rewards from discriminator logits l (D = sigmoid(l) for the BCE-trained ones):
 
-  log_one_minus   −log(1 − D + 1e-8)          GAIL family (seed 002)
+  log_one_minus   −log(1 − D + 1e-8)          GAIL family (the thesis)
   clipped_log     −log(max(1 − D, 1e-4))      MimicKit AMP and ADD
   least_squares   max(0, 1 − ¼(l − 1)²)       AMP (Peng 2021), on the raw output l
   logit           log D − log(1 − D) = l, clipped to ±10   AIRL (Fu et al. 2018); with absorbing

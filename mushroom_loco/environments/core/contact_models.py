@@ -1,7 +1,7 @@
 """Contact and solver settings applied to a robot's MjSpec before compiling.
 
 ``fast`` keeps the MJCF as written (pyramidal cone, condim 3, implicitfast): the cheap contact
-the package's timings are measured with. ``thesis`` is what the thesis's A1 model (seed 002; the
+the package's timings are measured with. ``thesis`` is what the thesis's A1 model (the
 LocoMuJoCo 0.4 ``unitree_a1_torque.xml`` its code loads) simulates with: an elliptic friction
 cone with impratio 100, MuJoCo's Euler integrator, and soft condim-6 foot contacts
 (solimp 0.015 1 0.031, priority 1). Its robot self-collisions are not reproduced.

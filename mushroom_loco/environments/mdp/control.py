@@ -1,7 +1,7 @@
 """Control modes: how a normalized action in [-1, 1] becomes actuator commands.
 
 Each mode writes its actuators into the MjSpec from the robot spec before compiling, so the
-same MJCF serves every mode. Actions are clipped to [-1, 1] as in the thesis (seed 002, 4.1):
+same MJCF serves every mode. Actions are clipped to [-1, 1] as in the thesis (4.1):
 a Gaussian policy's samples leave the box, the robot's motors cannot.
 
 Two paths: ``ctrl(action)`` sets ``data.ctrl`` once per control step and MuJoCo's actuators do
@@ -105,7 +105,7 @@ class PDControl(ControlMode):
 
         τ = clip(m·(kp·(q0 + s·a − q + δ) − kd·q̇ + w·(kp·(q_ref − q) − kd·q̇)), ±τ_max)
 
-    (APEX, seed 000, eq. 2: the prior torque w·Kp(q_ref − q) pulls towards a reference pose
+    (APEX, eq. 2: the prior torque w·Kp(q_ref − q) pulls towards a reference pose
     with a weight w the training schedule decays; the authors' code, ``decap_position``, damps the
     prior with its own −kd·q̇ term, as here; w = 0 is the deployment controller; the core
     sets w from ``TrainingProgress.action_prior_weight`` before each step). ``kp``, ``kd``, the

@@ -1,4 +1,4 @@
-"""The thesis's foot-force observation (seed 002's code, not its text): 12 features appended to
+"""The thesis's foot-force observation (the thesis's code, not its text): 12 features appended to
 the 37-D policy observation, so its policy sees 49.
 
 What the thesis's A1 env (robfiras/mushroom-rl's ``UnitreeA1``) computes, and this module

@@ -1,6 +1,6 @@
 """Goals: what the agent is asked to do, as a vector in the observation.
 
-``DirectionSpeedGoal`` is the thesis's goal space (seed 002, eq. 4.3): a world-frame walking
+``DirectionSpeedGoal`` is the thesis's goal space (eq. 4.3): a world-frame walking
 direction θ as (cos θ, sin θ) plus a speed. Default speeds sit at 85 % of the speed ellipse
 of the expert (0.6 m/s forward, 0.4 m/s sideways): 0.51 m/s forward, 0.34 m/s sideways.
 """

@@ -1,7 +1,7 @@
 """Initial-state distributions: where each episode starts.
 
 ``DefaultPose`` stands the robot at its spec pose; ``DatasetStates`` draws a state of a
-demonstration from the first 45 % of a random trajectory (thesis, seed 002, 4.3), so the
+demonstration from the first 45 % of a random trajectory (thesis, 4.3), so the
 discriminator sees expert states from the first step and enough expert future remains.
 Both can rotate the start about z by a random yaw (the ``8dir_any_yaw`` task).
 """

@@ -1,4 +1,4 @@
-"""Reward terms of velocity-command locomotion and reference imitation (APEX, seed 000, Table 4).
+"""Reward terms of velocity-command locomotion and reference imitation (APEX, Table 4).
 
 Registered in ``REWARD_TERMS``; weights and groups are the task's choice (see unitree_go2.py).
 Velocity terms read the command (the goal: vx, vy in the heading frame, ωz) from the view;
@@ -18,10 +18,14 @@ imitation terms read a ``ReferenceMotion`` hook passed as a parameter.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from mushroom_loco.environments.mdp.rewards import REWARD_TERMS, RewardContext, RewardTerm
-from mushroom_loco.environments.motion.reference import ReferenceMotion
+
+if TYPE_CHECKING:
+    from mushroom_loco.environments.motion.reference import ReferenceMotion
 
 
 class LinearVelocityTracking(RewardTerm):

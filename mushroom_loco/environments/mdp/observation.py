@@ -29,7 +29,7 @@ Terms (``OBSERVATION_TERMS``):
 Terms that follow a tracked reference (``reference_next_frames``, ``reference_diff_*``) read the
 state a ``ReferenceTracking`` hook publishes and are registered in tracking.py.
 
-The thesis's A1 observation (seed 002, eq. 4.1 plus the goal of eq. 4.3) is ``DEFAULT_PARTS``.
+The thesis's A1 observation (eq. 4.1 plus the goal of eq. 4.3) is ``DEFAULT_PARTS``.
 """
 
 from __future__ import annotations

@@ -71,7 +71,7 @@ APEX_RANDOMIZATION = RandomizationRanges(
     motor_strength=(0.8, 1.2),
     base_com=((-0.2, 0.2), (-0.1, 0.1), (-0.1, 0.1)),
 )
-"""APEX (seed 000) Table 5, redrawn at every reset; its pushes are ``perturbations.VelocityPush``."""
+"""APEX Table 5, redrawn at every reset; its pushes are ``perturbations.VelocityPush``."""
 
 
 class ModelRandomizer(Hook):

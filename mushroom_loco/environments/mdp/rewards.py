@@ -35,7 +35,7 @@ class RewardContext:
 
 
 def velocity_tracking_metric(target_velocity: np.ndarray, velocity: np.ndarray) -> float | np.ndarray:
-    """exp(−‖v* − v‖²): the thesis's per-step evaluation metric (seed 002, eq. 5.1), batched."""
+    """exp(−‖v* − v‖²): the thesis's per-step evaluation metric (eq. 5.1), batched."""
     err = np.asarray(target_velocity) - velocity
     value = np.exp(-(err * err).sum(axis=-1))
     return float(value) if np.ndim(value) == 0 else value

@@ -1,4 +1,4 @@
-"""The speed ellipse of the thesis's expert (seed 002, 4.2): the body-frame commands it walks at.
+"""The speed ellipse of the thesis's expert (4.2): the body-frame commands it walks at.
 
 Commands (vx, vy) are kept inside (vx / forward)² + (vy / sideways)² ≤ 1 and |ω_z| ≤ yaw_rate;
 the demonstrations, and so the goals of the imitation tasks, sit at ``THESIS_SPEED_FRACTION``

@@ -1,4 +1,4 @@
-"""Several reference gaits in one policy by partitioning the phase (APEX, seed 000, section 2.3).
+"""Several reference gaits in one policy by partitioning the phase (APEX, section 2.3).
 
 ``MultiGaitReference`` holds K clips (one per gait); gait k owns the phase interval [k/K, (k+1)/K).
 Each world carries its gait and its place in that gait's clip, and loops within that clip only, so a

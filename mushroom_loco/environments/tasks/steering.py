@@ -1,4 +1,4 @@
-"""Steering (MAP, seed 001, §3.4 eq. 7-8; MimicKit's ``task_steering`` env is the model): a target
+"""Steering (MAP, §3.4 eq. 7-8; MimicKit's ``task_steering`` env is the model): a target
 direction and speed per world that change at random times within an episode, and its rewards.
 
 ``SteeringCommand`` draws, per world from ``worlds.rngs[i]``, a world-frame direction θ and a speed

@@ -1,4 +1,4 @@
-"""Unitree A1 as in the thesis (seed 002, chapter 4): 1 kHz physics, 100 Hz control, torque
+"""Unitree A1 as in the thesis (chapter 4): 1 kHz physics, 100 Hz control, torque
 (±34 N·m) or PD position control (kp 100), the walking-direction goal, fall check at 16° roll,
 11° pitch or a trunk below 0.19 m, horizon 1000, γ 0.99.
 
@@ -24,7 +24,7 @@ from mushroom_loco.registry import Registry
 from mushroom_loco.robots import get_robot
 
 THESIS_FALL_LIMITS = FallLimits(max_roll=0.2793, max_pitch=0.192, min_base_height=0.19)
-"""The thesis's fall check (seed 002, 4.3), as its code runs it: LocoMuJoCo 0.4's UnitreeA1
+"""The thesis's fall check (4.3), as its code runs it: LocoMuJoCo 0.4's UnitreeA1
 ``_has_fallen`` ends an episode when |trunk_list| > 0.2793 rad (16°), |trunk_tilt| > 0.192 rad
 (11°) or ``trunk_tz < -0.24``. ``trunk_tz`` is a slide joint whose zero puts the trunk at 0.43 m,
 so the thesis text's "−0.24" is an absolute trunk height of 0.19 m, not a drop of 0.24 m (which

@@ -1,4 +1,4 @@
-"""Unitree G1 (29 DoF) as in the MAP study (seed 001, section 4): 120 Hz physics, 30 Hz policy, PD
+"""Unitree G1 (29 DoF) as in the MAP study (section 4): 120 Hz physics, 30 Hz policy, PD
 position control with the spec's gains, 10 s episodes, a fall (any body but the feet touching the
 ground) absorbing; MimicKit's humanoid observation (humanoid_observation.py); reference state
 initialization from a walking clip; wrist forces with a curriculum (wrist_forces.py) and a steering

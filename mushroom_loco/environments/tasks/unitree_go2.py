@@ -1,4 +1,4 @@
-"""Unitree Go2 as in APEX (seed 000, appendix A.9-A.11): 200 Hz physics, 4 substeps, 50 Hz policy,
+"""Unitree Go2 as in APEX (appendix A.9-A.11): 200 Hz physics, 4 substeps, 50 Hz policy,
 20 s episodes, PD targets q0 + 0.25·a (kp 20, kd 0.5) computed at every substep with the additive
 action prior w·kp(q_ref − q), velocity commands, task and imitation reward groups, domain
 randomization and pushes.

@@ -1,4 +1,4 @@
-"""External wrist forces with a curriculum (MAP, seed 001, §3.2 eq. 4-6 and §4): box-carrying loads.
+"""External wrist forces with a curriculum (MAP, §3.2 eq. 4-6 and §4): box-carrying loads.
 
 ``WristForces`` is a hook that pushes on the wrist bodies of a humanoid through
 ``data.xfrc_applied[body, :3]`` (world frame; MuJoCo applies it at the body's centre of mass), in

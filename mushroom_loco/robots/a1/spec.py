@@ -1,7 +1,7 @@
 """Facts of the Unitree A1 (Unitree's URDF, MuJoCo Menagerie and pybullet_data agree).
 
 Torque limit ±34 N·m and position gains (kp 100, force ±33.5 N·m) follow the thesis
-(seed 002, section 4.3). The thesis's position actuator has no derivative term: the joint
+(section 4.3). The thesis's position actuator has no derivative term: the joint
 damping of the model (1 N·m·s/rad abduction, 2 hip/knee) damps it, so ``kd`` is zero.
 """
 

@@ -1,6 +1,6 @@
 """Facts of the Unitree Go2 (Unitree's URDF numbers; see robots/go2/go2.xml).
 
-PD gains are the APEX study's (seed 000: kp 20, kd 0.5, 50 Hz policy on a 200 Hz simulation).
+PD gains are the APEX study's (kp 20, kd 0.5, 50 Hz policy on a 200 Hz simulation).
 The calf motor has an extra ~1.917 reduction: 45.43 N·m and 15.70 rad/s, the others 23.7 N·m
 and 30.1 rad/s. kp 20 alone lets the stand sag to ~0.19 m; see ``robots.statics``.
 """
