@@ -141,7 +141,7 @@ class OnPolicyRunner:
         return np.stack([info[f"reward_group_{g}"] for g in self.reward_groups], axis=-1)
 
     def __setstate__(self, state: dict) -> None:
-        if "n_worlds" in state:  # runs checkpointed before 0.2 named N n_worlds
-            state["n_worlds"] = state.pop("n_worlds")
+        if "n_envs" in state:  # runs checkpointed before 0.2 named N n_envs
+            state["n_worlds"] = state.pop("n_envs")
         state.pop("_critic_group", None)
         self.__dict__.update(state)

@@ -12,6 +12,8 @@ return every observation group: the policy's as the observation, the others as
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from mushroom_rl.core import MDPInfo
 
@@ -36,8 +38,20 @@ class BatchedLocoEnv(TaskParts):
     """
 
     def __init__(
-        self, env: str | WorldPieces, n_worlds: int, seed: int = 0, n_threads: int = 2, **options
+        self,
+        env: str | WorldPieces,
+        n_worlds: int | None = None,
+        seed: int = 0,
+        n_threads: int = 2,
+        *,
+        n_envs: int | None = None,
+        **options,
     ) -> None:
+        if n_envs is not None:  # the keyword of before 0.2
+            if n_worlds is not None:
+                raise TypeError("pass n_worlds (or the old name n_envs), not both")
+            warnings.warn("BatchedLocoEnv(n_envs=...) is now n_worlds=...", DeprecationWarning, stacklevel=2)
+            n_worlds = n_envs
         if isinstance(n_worlds, bool) or not isinstance(n_worlds, int | np.integer) or n_worlds < 1:
             raise ValueError(f"need n_worlds a whole number >= 1, got {n_worlds!r}")
         if n_threads < 1:
