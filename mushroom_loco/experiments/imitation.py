@@ -191,7 +191,7 @@ def experiment(
             lambda qpos, qvel, goal: env.obs_from_state(qpos, qvel, goal, group=group),
             with_actions=not algo.state_only,
         )
-        obs_mask = env.observation.mask(env.core.observations["disc"].parts) if foot_forces else None
+        obs_mask = env.observation.mask(env.observations["disc"].parts) if foot_forces else None
         agent = algo(env.info, demos, policy_config, disc_config, obs_mask=obs_mask, seed=seed)
         core = VectorCore(agent, env) if n_envs > 1 else Core(agent, env)
         trainer = ImitationTrainer(agent, env, core, n_steps_per_epoch, n_steps_per_fit, n_eval_episodes)

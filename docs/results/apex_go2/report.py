@@ -30,7 +30,7 @@ def deployment_contacts(
     env = BatchedLocoEnv(env_name, 1, seed=seed, n_threads=1, **{"pushes": False, **env_options})
     env.set_training_progress(action_prior_weight=0.0)
     agent.deterministic = True
-    obs = env.reset()
+    obs, _ = env.reset()
     contacts = []
     for _ in range(n_steps):
         obs, _, absorbing, info = env.step(np.asarray(agent.draw_action(obs)).reshape(1, -1))

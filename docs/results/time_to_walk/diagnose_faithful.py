@@ -37,7 +37,7 @@ def rollout_pairs(env: BatchedLocoEnv, agent, n_steps: int, to_obs, deterministi
     time-out, and the pair of that last step is left out (it is the one a reset could touch)."""
     core = env.core
     agent.deterministic = deterministic
-    obs = env.reset()
+    obs, _ = env.reset()
     before = to_obs(core.qpos, core.qvel, core.goal)
     pairs = []
     for _ in range(n_steps):
@@ -47,7 +47,7 @@ def rollout_pairs(env: BatchedLocoEnv, agent, n_steps: int, to_obs, deterministi
         keep = ~ended
         pairs.append(np.concatenate([before[keep], after[keep]], axis=1))
         if ended.any():
-            obs = env.reset(mask=ended)
+            obs, _ = env.reset(mask=ended)
             after = to_obs(core.qpos, core.qvel, core.goal)
         before = after
     return np.concatenate(pairs).astype(np.float32)

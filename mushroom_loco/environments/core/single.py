@@ -74,6 +74,7 @@ class LocoEnv(TaskParts, Environment):
         self.robot, self.control, self.goal_space = pieces.robot, pieces.control, pieces.goal
         self.reward_fn = self.core.reward
         self.layout, self.observation = self.core.layout, self.core.observation
+        self.observations = self.core.observations  # every group, the policy's included
         self.fall_check, self.initial_state = self.core.fall_check, self.core.initial_state
         self._trunk_id = self.core.model.body(pieces.robot.base_body).id
         self._foot_geom_ids = np.array([self.core.model.geom(name).id for name in pieces.robot.foot_geoms])
