@@ -42,7 +42,7 @@ def test_world_i_reproduces_single_env_with_seed_plus_i():
     n, seed, steps = 3, 5, 150
     batched = BatchedLocoEnv(ENV, n, seed=seed)
     actions = np.random.default_rng(0).uniform(-0.6, 0.6, (steps, n, 12))
-    obs = [batched.reset()]
+    obs = [batched.reset()[0]]
     resets = np.zeros(n, dtype=int)
     for t in range(steps):
         o, _, absorbing, _ = batched.step(actions[t])
@@ -93,6 +93,56 @@ def test_resets_touch_only_the_masked_worlds():
         batched.step(np.zeros((3, 12)))
     with pytest.raises(ActionError, match="NaN"):
         batched.step(np.full((4, 12), np.nan))
+
+
+CRITIC = ("joint_pos_rel", "last_action", "foot_contacts")
+
+
+def test_reset_and_step_return_every_group_with_one_mask_signature():
+    """The batched face: a reset gives every observation group as a step does (the critic's first
+    observation without reaching into the core), noise-free and equal to ``observe``; ``reset`` and
+    ``step`` take the same ``mask``; each world's groups equal ``LocoEnv(seed + i)``'s."""
+    n, seed = 3, 2
+    batched = BatchedLocoEnv(ENV, n, seed=seed, observation_groups={"critic": CRITIC})
+    obs, info = batched.reset()
+    assert set(info) == {"obs_critic"} and info["obs_critic"].shape == (n, batched.observations["critic"].dim)
+    np.testing.assert_array_equal(info["obs_critic"], batched.observe("critic"))
+    np.testing.assert_array_equal(obs, batched.observe("policy"))
+    actions = np.random.default_rng(1).uniform(-0.3, 0.3, (4, n, 12))
+    mask = np.array([True, False, True])
+    rows = []
+    for a in actions:
+        step_obs, _, _, step_info = batched.step(a, mask=mask)
+        rows.append((step_obs, step_info["obs_critic"]))
+    again, again_info = batched.reset(mask=~mask)  # only world 1 restarts
+    np.testing.assert_array_equal(again[mask], rows[-1][0][mask])
+    np.testing.assert_array_equal(again_info["obs_critic"][mask], rows[-1][1][mask])
+    for i in (0, 2):  # stepped every time: a single env with the same seed and actions agrees
+        single = LocoEnv.make(ENV, seed=seed + i, observation_groups={"critic": CRITIC})
+        np.testing.assert_array_equal(single.reset(), obs[i])
+        for a, (step_obs, critic) in zip(actions, rows):
+            o, _, _, single_info = single.step(a[i])
+            np.testing.assert_array_equal(o, step_obs[i])
+            np.testing.assert_array_equal(single_info["obs_critic"], critic[i])
+    with pytest.raises(ValueError, match="no observation group 'disc'"):
+        batched.observe("disc")
+    with pytest.raises(ValueError, match="n_worlds"):
+        BatchedLocoEnv(ENV, 0)
+
+
+def test_batched_env_is_built_from_pieces_not_from_a_single_env():
+    from mushroom_loco.environments import WorldPieces, pieces_of
+
+    pieces = pieces_of(ENV, horizon=50)
+    assert isinstance(pieces, WorldPieces) and pieces.horizon == 50
+    batched = BatchedLocoEnv(pieces, 2, seed=0)
+    assert batched.info.horizon == 50 and batched.dt == pytest.approx(0.01)
+    assert not hasattr(batched, "env")
+    assert batched.task == "8dir_any_yaw" and batched.reference is None  # the task's parts
+    with pytest.raises(TypeError, match="unknown env options"):
+        BatchedLocoEnv(ENV, 2, horizn=50)
+    with pytest.warns(DeprecationWarning, match="n_worlds"):
+        assert BatchedLocoEnv(ENV, n_envs=2).n_worlds == 2
 
 
 def test_vector_core_layout_matches_core_and_gives_same_gae():

@@ -14,6 +14,7 @@ samples, then evaluates the deterministic policy with the prior off (``TrackingE
 """
 
 from dataclasses import replace
+from pathlib import Path
 
 from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
 from mushroom_loco.algorithms.adversarial import DiscriminatorConfig
@@ -23,7 +24,7 @@ from mushroom_loco.environments.mdp.randomization import APEX_RANDOMIZATION
 from mushroom_loco.evaluation.tracking import TrackingEvaluator
 from mushroom_loco.experiments.common.options import HyperParameters
 from mushroom_loco.experiments.common.runner import check_counts
-from mushroom_loco.experiments.common.study import open_run, train_eval_envs
+from mushroom_loco.experiments.common.study import run_study, train_eval_envs
 from mushroom_loco.experiments.common.style import Method, reference_library, style_reward
 from mushroom_loco.experiments.common.style import discriminator_config as method_discriminator
 from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
@@ -172,20 +173,14 @@ def experiment(
     disc_config = discriminator_config(chosen, hyper)
     schedule = ActionPriorSchedule(prior_kind, total_iterations=max(n_epochs, 1) * n_iterations_per_epoch)
     disc_record = {"discriminator": disc_config.to_dict()} if disc_config else {}
-    runner_files = open_run(
-        results_dir,
-        seed,
-        {**arguments, **hyper, "labels": labels, **disc_record},
-        n_epochs,
-        checkpoint_every,
-        best_metric,
-        BEST_METRICS,
-        RESUMABLE_KEYS,
+    env_options = dict(
+        reward_weights=chosen.reward_weights or reward_weights,
+        randomization=APEX_RANDOMIZATION if randomization else None,
+        pd_law=pd_law,
+        **method_env_options(chosen),
     )
-    if runner_files.done:
-        return runner_files.finished()
-    trainer = runner_files.begin(seed, torch_threads)
-    if trainer is None:
+
+    def build(run_dir: Path) -> OnPolicyTrainer:
         env, eval_env = train_eval_envs(
             env_name,
             n_envs,
@@ -194,24 +189,19 @@ def experiment(
             physics_threads,
             train_options={"pushes": pushes},
             eval_options={"pushes": eval_pushes},
-            reward_weights=chosen.reward_weights or reward_weights,
-            randomization=APEX_RANDOMIZATION if randomization else None,
-            pd_law=pd_law,
-            **method_env_options(chosen),
+            **env_options,
         )
         agent = BatchedPPO(env.info, config, critic_obs_dim=env.observations["critic"].dim, seed=seed)
         style = style_reward(chosen, disc_config, env, seed) if disc_config else None
         groups = (STYLE_GROUPS if style else REWARD_GROUPS) if chosen.multi_critic else None
+        prior = schedule if chosen.prior else None
         runner = OnPolicyRunner(
-            env,
-            agent,
-            n_steps_per_env,
-            reward_groups=groups,
-            prior_schedule=schedule if chosen.prior else None,
-            style=style,
+            env, agent, n_steps_per_env, reward_groups=groups, prior_schedule=prior, style=style
         )
-        trainer = OnPolicyTrainer(runner, TrackingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
-    return runner_files.run(trainer, log=_log)
+        return OnPolicyTrainer(runner, TrackingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
+
+    record = {**hyper, "labels": labels, **disc_record}
+    return run_study(arguments, record, BEST_METRICS, build, log=_log, resumable_keys=RESUMABLE_KEYS)
 
 
 def _log(row: dict) -> str:

@@ -35,7 +35,7 @@ from mushroom_loco.evaluation.walking import WalkingEvaluator, gait_statistics
 from mushroom_loco.experiments.common.demonstrations import demonstrations_for
 from mushroom_loco.experiments.common.options import HyperParameters
 from mushroom_loco.experiments.common.runner import check_counts, write_json
-from mushroom_loco.experiments.common.study import open_run, train_eval_envs
+from mushroom_loco.experiments.common.study import run_study, train_eval_envs
 from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
 
 # the state-only members of the GAIL family and AMP: their presets (adversarial.PRESETS)
@@ -141,18 +141,7 @@ def experiment(
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
     hyper, labels = HYPER_PARAMETERS.split(options)
-    if algorithm not in ALGORITHMS and algorithm != TRACKING:
-        raise ValueError(f"unknown algorithm {algorithm!r}; expected one of {[*ALGORITHMS, TRACKING]}")
-    if not np.isfinite(style_scale) or style_scale <= 0:
-        raise ValueError(f"style_scale must be a finite number > 0, got {style_scale}")
-    if not isinstance(disc_frames, int) or disc_frames < 2:
-        raise ValueError(f"disc_frames must be an integer >= 2 (a transition), got {disc_frames!r}")
-    if not isinstance(bc_epochs, int) or bc_epochs < 0:
-        raise ValueError(f"bc_epochs must be an integer >= 0, got {bc_epochs!r}")
-    if not np.isfinite(air_time_reward) or air_time_reward < 0 or (air_time_reward > 0 and task_reward == 0):
-        raise ValueError(f"air_time_reward must be >= 0 and needs task_reward > 0, got {air_time_reward}")
-    if not np.isfinite(task_reward) or task_reward < 0:
-        raise ValueError(f"task_reward must be a finite number >= 0, got {task_reward}")
+    _check_options(algorithm, style_scale, disc_frames, bc_epochs, air_time_reward, task_reward)
     check_counts(
         n_epochs=n_epochs,
         n_iterations_per_epoch=n_iterations_per_epoch,
@@ -176,66 +165,88 @@ def experiment(
     disc_config = (
         None if tracking else preset_with_changes(algorithm, HYPER_PARAMETERS.config("disc_", hyper))
     )
-    disc_record = {"discriminator": disc_config.to_dict()} if disc_config else {}
-    runner_files = open_run(
-        results_dir,
-        seed,
-        {**arguments, **hyper, "labels": labels, **disc_record},
-        n_epochs,
-        checkpoint_every,
-        best_metric,
-        BEST_METRICS,
-        RESUMABLE_KEYS,
-    )
-    if runner_files.done:
-        return runner_files.finished()
-    trainer = runner_files.begin(seed, torch_threads)
-    if trainer is None:
-        dataset = demonstrations_for(
-            env_name,
-            dataset_path,
-            expert_backend,
-            expert_samples,
-            expert_noise_seeds,
-            seed,
-            runner_files.run_dir,
-        )
+    demonstrations = (dataset_path, expert_backend, expert_samples, expert_noise_seeds)
+
+    def build(run_dir: Path) -> OnPolicyTrainer:
+        dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
         if dataset.contacts is not None:  # the expert's cadence, to read the policy's against
-            write_json(runner_files.run_dir / "expert_gait.json", gait_statistics(dataset))
-        if tracking:
-            env_kwargs = {"reference": dataset}
-        else:
-            parts = tuple(p.strip() for p in disc_parts.split(",")) if disc_parts else DEFAULT_PARTS
-            env_kwargs = {"dataset": dataset, "observation_groups": {"disc": parts}}  # info["obs_disc"]
-            if task_reward > 0:
-                env_kwargs["reward"] = {"velocity_tracking_sharp": 1.0}
-                if air_time_reward > 0:
-                    env_kwargs["reward"]["feet_air_time"] = (
-                        float(air_time_reward),
-                        {"threshold": AIR_TIME_THRESHOLD},
-                    )
-        env, eval_env = train_eval_envs(env_name, n_envs, n_eval_envs, seed, physics_threads, **env_kwargs)
-        group = "disc"
+            write_json(run_dir / "expert_gait.json", gait_statistics(dataset))
+        env_options = _env_options(tracking, dataset, disc_parts, task_reward, air_time_reward)
+        env, eval_env = train_eval_envs(env_name, n_envs, n_eval_envs, seed, physics_threads, **env_options)
         agent = BatchedPPO(env.info, ppo_config, seed=seed)
         if bc_epochs > 0:
-            warm_start(agent, env, dataset, bc_epochs, seed, runner_files.run_dir)
+            warm_start(agent, env, dataset, bc_epochs, seed, run_dir)
         style = None
         if not tracking:
-            pairs = expert_windows(env, dataset, group, disc_frames)
-            if absorbing:
-                pairs = with_indicator(pairs, disc_frames)
-            component = AdversarialComponent(
-                pairs.shape[1], disc_config, ExpertSamples(pairs), ALGORITHMS[algorithm]
+            pairs = expert_windows(env, dataset, "disc", disc_frames)
+            style = _style_reward(
+                pairs, algorithm, disc_config, disc_frames, absorbing, ppo_config.gamma, style_scale, seed
             )
-            if absorbing:
-                style = AbsorbingStyleReward(
-                    component, group, disc_frames, ppo_config.gamma, "style", style_scale, seed=seed
-                )
-            else:
-                style = StyleReward(component, group, disc_frames, "style", style_scale, seed=seed)
         runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=groups, style=style)
-        trainer = OnPolicyTrainer(runner, WalkingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
-    return runner_files.run(trainer, log=_log)
+        return OnPolicyTrainer(runner, WalkingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
+
+    disc_record = {"discriminator": disc_config.to_dict()} if disc_config else {}
+    record = {**hyper, "labels": labels, **disc_record}
+    return run_study(arguments, record, BEST_METRICS, build, log=_log, resumable_keys=RESUMABLE_KEYS)
+
+
+def _check_options(
+    algorithm: str,
+    style_scale: float,
+    disc_frames: int,
+    bc_epochs: int,
+    air_time_reward: float,
+    task_reward: float,
+) -> None:
+    """A ValueError naming the option for each value this experiment cannot run with."""
+    if algorithm not in ALGORITHMS and algorithm != TRACKING:
+        raise ValueError(f"unknown algorithm {algorithm!r}; expected one of {[*ALGORITHMS, TRACKING]}")
+    if not np.isfinite(style_scale) or style_scale <= 0:
+        raise ValueError(f"style_scale must be a finite number > 0, got {style_scale}")
+    if not isinstance(disc_frames, int) or disc_frames < 2:
+        raise ValueError(f"disc_frames must be an integer >= 2 (a transition), got {disc_frames!r}")
+    if not isinstance(bc_epochs, int) or bc_epochs < 0:
+        raise ValueError(f"bc_epochs must be an integer >= 0, got {bc_epochs!r}")
+    if not np.isfinite(air_time_reward) or air_time_reward < 0 or (air_time_reward > 0 and task_reward == 0):
+        raise ValueError(f"air_time_reward must be >= 0 and needs task_reward > 0, got {air_time_reward}")
+    if not np.isfinite(task_reward) or task_reward < 0:
+        raise ValueError(f"task_reward must be a finite number >= 0, got {task_reward}")
+
+
+def _env_options(
+    tracking: bool, dataset, disc_parts: str, task_reward: float, air_time_reward: float
+) -> dict:
+    """The A1's options: tracking the expert's gait cycles, or the demonstrations' start states with
+    the discriminator's group "disc" (in ``info["obs_disc"]``) and the optional task rewards."""
+    if tracking:
+        return {"reference": dataset}
+    parts = tuple(p.strip() for p in disc_parts.split(",")) if disc_parts else DEFAULT_PARTS
+    options = {"dataset": dataset, "observation_groups": {"disc": parts}}
+    if task_reward > 0:
+        options["reward"] = {"velocity_tracking_sharp": 1.0}
+        if air_time_reward > 0:
+            options["reward"]["feet_air_time"] = (float(air_time_reward), {"threshold": AIR_TIME_THRESHOLD})
+    return options
+
+
+def _style_reward(
+    pairs: np.ndarray,
+    algorithm: str,
+    disc_config: DiscriminatorConfig,
+    n_frames: int,
+    absorbing: bool,
+    gamma: float,
+    scale: float,
+    seed: int,
+) -> StyleReward:
+    """The discriminator on K-frame windows of the group "disc", the expert's ``pairs`` its
+    positives; with ``absorbing`` DAC's absorbing-state indicator joins every window."""
+    if absorbing:
+        pairs = with_indicator(pairs, n_frames)
+    component = AdversarialComponent(pairs.shape[1], disc_config, ExpertSamples(pairs), ALGORITHMS[algorithm])
+    if absorbing:
+        return AbsorbingStyleReward(component, "disc", n_frames, gamma, "style", scale, seed=seed)
+    return StyleReward(component, "disc", n_frames, "style", scale, seed=seed)
 
 
 def expert_windows(env: BatchedLocoEnv, dataset, group: str, n_frames: int = 2) -> np.ndarray:

@@ -11,6 +11,9 @@ see ``best.json``), ``state.json`` and ``resume.pkl`` (where and how to resume e
 (``ExperimentRunner``).
 """
 
+from functools import partial
+from pathlib import Path
+
 from mushroom_rl.core import Core
 
 from mushroom_loco.algorithms import (
@@ -32,7 +35,7 @@ from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.experiments.common.demonstrations import demonstrations_for
 from mushroom_loco.experiments.common.options import HyperParameters
 from mushroom_loco.experiments.common.runner import check_counts, read_last_metrics, read_metrics
-from mushroom_loco.experiments.common.study import open_run
+from mushroom_loco.experiments.common.study import run_study
 from mushroom_loco.experiments.common.trainers import ImitationTrainer
 from mushroom_loco.registry import Registry
 
@@ -160,42 +163,58 @@ def experiment(
     )
     # every epoch's steps in whole fits of whole batch steps (mushroom-rl's Core would drop a remainder)
     check_step_counts(n_steps_per_epoch, n_steps_per_fit, n_envs, steps_name="n_steps_per_epoch")
-    runner = open_run(
-        results_dir,
-        seed,
-        {**arguments, **hyper, "labels": labels, "discriminator": disc_config.to_dict()},
-        n_epochs,
-        checkpoint_every,
-        best_metric,
-        BEST_METRICS,
+    record = {**hyper, "labels": labels, "discriminator": disc_config.to_dict()}
+    build = partial(
+        build_trainer,
+        env_name=env_name,
+        algo=algo,
+        policy_config=policy_config,
+        disc_config=disc_config,
+        demonstrations=(dataset_path, expert_backend, expert_samples, expert_noise_seeds),
+        steps=(n_steps_per_epoch, n_steps_per_fit, n_eval_episodes),
+        n_envs=n_envs,
+        foot_forces=foot_forces,
+        seed=seed,
     )
-    if runner.done:
-        return runner.finished()
-    trainer = runner.begin(seed, torch_threads)
-    if trainer is None:
-        dataset = demonstrations_for(
-            env_name, dataset_path, expert_backend, expert_samples, expert_noise_seeds, seed, runner.run_dir
+    return run_study(arguments, record, BEST_METRICS, build, log=_log)
+
+
+def build_trainer(
+    run_dir: Path,
+    env_name: str,
+    algo: type[AdversarialImitation],
+    policy_config: PolicyOptimizerConfig,
+    disc_config: DiscriminatorConfig,
+    demonstrations: tuple[str, str, int, int],
+    steps: tuple[int, int, int],
+    n_envs: int,
+    foot_forces: bool,
+    seed: int,
+) -> ImitationTrainer:
+    """A new run's trainer: its demonstrations (``demonstrations_for``: path, expert backend,
+    samples, noise seeds), the env (one world for mushroom-rl's ``Core``, N batched for
+    ``VectorCore``), the agent on the demonstrations' observations, and the epoch's step counts
+    ``steps`` (per epoch, per fit, evaluation episodes)."""
+    dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
+    env_options = {"foot_forces": True} if foot_forces else {}
+    env = _make_env(env_name, dataset, n_envs, seed, env_options)
+    if not algo.state_only and dataset.action_mode != env.control.name:
+        raise ValueError(
+            f"{algo.__name__} imitates actions, but the demonstrations hold {dataset.action_mode!r} "
+            f"actions and {env_name} is controlled by {env.control.name!r}; "
+            "use the fO variant or matching data"
         )
-        env_options = {"foot_forces": True} if foot_forces else {}
-        env = _make_env(env_name, dataset, n_envs, seed, env_options)
-        if not algo.state_only and dataset.action_mode != env.control.name:
-            raise ValueError(
-                f"{algorithm} imitates actions, but the demonstrations hold {dataset.action_mode!r} "
-                f"actions and {env_name} is controlled by {env.control.name!r}; "
-                "use the fO variant or matching data"
-            )
-        # with foot forces the demonstrations are the 37-D "disc" rows, the mask their part of the 49
-        group = "disc" if foot_forces else "policy"
-        demos = Demonstrations.from_trajectories(
-            dataset,
-            lambda qpos, qvel, goal: env.obs_from_state(qpos, qvel, goal, group=group),
-            with_actions=not algo.state_only,
-        )
-        obs_mask = env.observation.mask(env.observations["disc"].parts) if foot_forces else None
-        agent = algo(env.info, demos, policy_config, disc_config, obs_mask=obs_mask, seed=seed)
-        core = VectorCore(agent, env) if n_envs > 1 else Core(agent, env)
-        trainer = ImitationTrainer(agent, env, core, n_steps_per_epoch, n_steps_per_fit, n_eval_episodes)
-    return runner.run(trainer, log=_log)
+    # with foot forces the demonstrations are the 37-D "disc" rows, the mask their part of the 49
+    group = "disc" if foot_forces else "policy"
+    demos = Demonstrations.from_trajectories(
+        dataset,
+        lambda qpos, qvel, goal: env.obs_from_state(qpos, qvel, goal, group=group),
+        with_actions=not algo.state_only,
+    )
+    obs_mask = env.observation.mask(env.observations["disc"].parts) if foot_forces else None
+    agent = algo(env.info, demos, policy_config, disc_config, obs_mask=obs_mask, seed=seed)
+    core = VectorCore(agent, env) if n_envs > 1 else Core(agent, env)
+    return ImitationTrainer(agent, env, core, *steps)
 
 
 def _log(row: dict) -> str:

@@ -25,7 +25,7 @@ from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.evaluation.map_metrics import MapEvaluator
 from mushroom_loco.experiments.common.options import HyperParameters
 from mushroom_loco.experiments.common.runner import check_counts
-from mushroom_loco.experiments.common.study import open_run, train_eval_envs
+from mushroom_loco.experiments.common.study import run_study, train_eval_envs
 from mushroom_loco.experiments.common.style import Method, discriminator_config, style_reward
 from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
 from mushroom_loco.registry import Registry
@@ -185,36 +185,27 @@ def experiment(
     if steering and config.reward_group_weights == MAP_PPO.reward_group_weights:  # left at its default
         config = replace(config, reward_group_weights=(1.0, float(style_weight)))
     disc_config = discriminator_config(chosen, HYPER_PARAMETERS.config("disc_", hyper))
-    runner_files = open_run(
-        results_dir,
-        seed,
-        {**arguments, **hyper, "labels": labels, "discriminator": disc_config.to_dict()},
-        n_epochs,
-        checkpoint_every,
-        best_metric,
-        BEST_METRICS,
-        RESUMABLE_KEYS,
-    )
     env_kwargs = env_options(chosen, forces, force_mode, (force_start, force_ramp))
     if clip:
         env_kwargs["clip"] = clip
-    if runner_files.done:
-        return runner_files.finished()
-    trainer = runner_files.begin(seed, torch_threads)
-    if trainer is None:
-        shared = {k: v for k, v in env_kwargs.items() if not k.startswith("force")}
-        forces_only = {k: v for k, v in env_kwargs.items() if k.startswith("force")}
+    shared = {k: v for k, v in env_kwargs.items() if not k.startswith("force")}
+    training_forces = {k: v for k, v in env_kwargs.items() if k.startswith("force")}
+
+    def build(run_dir: Path) -> MapTrainer:
         env, eval_env = train_eval_envs(
-            env_name, n_envs, n_eval_envs, seed, physics_threads, train_options=forces_only, **shared
+            env_name, n_envs, n_eval_envs, seed, physics_threads, train_options=training_forces, **shared
         )
         agent = BatchedPPO(env.info, config, critic_obs_dim=env.observations["critic"].dim, seed=seed)
         # per control step: MAP's rewards are not per second
         style = style_reward(chosen, disc_config, env, seed, weight=1.0)
         groups = ("task", "style") if steering else ("style",)
         runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=groups, style=style)
-        trainer = MapTrainer(runner, MapEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
-    result = runner_files.run(trainer, log=_log)
-    _test_forces(runner_files.run_dir, env_name, env_kwargs, n_eval_envs, n_eval_steps, seed, physics_threads)
+        return MapTrainer(runner, MapEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
+
+    record = {**hyper, "labels": labels, "discriminator": disc_config.to_dict()}
+    result = run_study(arguments, record, BEST_METRICS, build, log=_log, resumable_keys=RESUMABLE_KEYS)
+    run_dir = Path(results_dir) / str(seed)
+    _test_forces(run_dir, env_name, env_kwargs, n_eval_envs, n_eval_steps, seed, physics_threads)
     return result
 
 

@@ -18,12 +18,12 @@ import numpy as np
 from mushroom_rl.core import MDPInfo
 
 from mushroom_loco.environments.core.registry import pieces_of
-from mushroom_loco.environments.core.single import TaskParts, mdp_info_of
+from mushroom_loco.environments.core.single import WorldsFace, mdp_info_of
 from mushroom_loco.environments.core.worlds import LocoWorlds, WorldPieces
 from mushroom_loco.environments.mdp.initial_state import InitialState
 
 
-class BatchedLocoEnv(TaskParts):
+class BatchedLocoEnv(WorldsFace):
     """N worlds of a registered env, e.g. ``BatchedLocoEnv("UnitreeA1.straight.torque", 32)``.
 
     Args:
@@ -112,26 +112,6 @@ class BatchedLocoEnv(TaskParts):
     def observe(self, group: str = "policy") -> np.ndarray:
         """(N, dim) of observation group ``group`` at the worlds' current states, noise-free."""
         return self.core.observe(group)
-
-    def obs_from_state(
-        self,
-        qpos: np.ndarray,
-        qvel: np.ndarray,
-        goal: np.ndarray | None = None,
-        group: str = "policy",
-        **fields: np.ndarray,
-    ) -> np.ndarray:
-        """Observation(s) of states, batched over leading dims (``LocoWorlds.obs_from_state``)."""
-        return self.core.obs_from_state(qpos, qvel, goal, group, **fields)
-
-    def set_training_progress(
-        self,
-        global_step: int | None = None,
-        iteration: int | None = None,
-        action_prior_weight: float | None = None,
-    ) -> None:
-        """Where training stands, for curricula and decaying schedules (hooks and control laws read it)."""
-        self.core.progress.update(global_step, iteration, action_prior_weight)
 
     def close(self) -> None:
         self.core.close()

@@ -40,3 +40,14 @@ def register_environment(cls: type) -> type:
     ENVIRONMENTS.register(cls.__name__, cls)
     cls.register()
     return cls
+
+
+def one_part_name(env_class: str, tasks: Registry, task: str, extra: tuple[str, ...]) -> dict:
+    """``{"task": task}`` for a name ``<env_class>.<task>``; extra parts are an
+    ``UnknownEnvironmentError`` listing the tasks."""
+    if extra:
+        raise UnknownEnvironmentError(
+            f"expected a name '{env_class}.<task>' (tasks: {', '.join(tasks.names())}), "
+            f"got extra parts {extra}"
+        )
+    return {"task": task}

@@ -19,7 +19,7 @@ from mushroom_loco.environments.core.rendering import OffscreenRenderer
 from mushroom_loco.environments.core.worlds import ActionError, LocoWorlds, WorldPieces
 from mushroom_loco.environments.mdp.initial_state import InitialState
 
-__all__ = ["ActionError", "LocoEnv", "mdp_info_of"]
+__all__ = ["ActionError", "LocoEnv", "WorldsFace", "mdp_info_of"]
 
 
 def mdp_info_of(pieces: WorldPieces, observation) -> MDPInfo:
@@ -43,9 +43,32 @@ def mdp_info_of(pieces: WorldPieces, observation) -> MDPInfo:
     )
 
 
-class TaskParts:
-    """Attribute access to a task's named parts (``WorldPieces.task_parts``: ``env.reference``,
-    ``env.tracking``, ``env.wrist_forces``, ``env.task``) for both faces."""
+class WorldsFace:
+    """What both faces of ``LocoWorlds`` (``self.core``) share: observations of given states, the
+    training progress, and attribute access to the task's named parts (``WorldPieces.task_parts``:
+    ``env.reference``, ``env.tracking``, ``env.wrist_forces``, ``env.task``)."""
+
+    core: LocoWorlds
+
+    def obs_from_state(
+        self,
+        qpos: np.ndarray,
+        qvel: np.ndarray,
+        goal: np.ndarray | None = None,
+        group: str = "policy",
+        **fields: np.ndarray,
+    ) -> np.ndarray:
+        """Observation(s) of states, batched over leading dims (``LocoWorlds.obs_from_state``)."""
+        return self.core.obs_from_state(qpos, qvel, goal, group, **fields)
+
+    def set_training_progress(
+        self,
+        global_step: int | None = None,
+        iteration: int | None = None,
+        action_prior_weight: float | None = None,
+    ) -> None:
+        """Where training stands, for curricula and decaying schedules (hooks and control laws read it)."""
+        self.core.progress.update(global_step, iteration, action_prior_weight)
 
     def __getattr__(self, name: str):
         if name.startswith("_") or name == "core":  # unpickling: not set yet
@@ -56,7 +79,7 @@ class TaskParts:
         raise AttributeError(f"{type(self).__name__!r} has no attribute {name!r}")
 
 
-class LocoEnv(TaskParts, Environment):
+class LocoEnv(WorldsFace, Environment):
     """A legged robot in MuJoCo with mushroom-rl semantics: one world of ``LocoWorlds``.
 
     Args:
@@ -144,26 +167,6 @@ class LocoEnv(TaskParts, Environment):
             self._renderer = None
 
     # package interface -----------------------------------------------------------------------
-    def obs_from_state(
-        self,
-        qpos: np.ndarray,
-        qvel: np.ndarray,
-        goal: np.ndarray | None = None,
-        group: str = "policy",
-        **fields: np.ndarray,
-    ) -> np.ndarray:
-        """Observation(s) of states, batched over leading dims (``LocoWorlds.obs_from_state``)."""
-        return self.core.obs_from_state(qpos, qvel, goal, group, **fields)
-
-    def set_training_progress(
-        self,
-        global_step: int | None = None,
-        iteration: int | None = None,
-        action_prior_weight: float | None = None,
-    ) -> None:
-        """Where training stands, for curricula and decaying schedules (hooks and control laws read it)."""
-        self.core.progress.update(global_step, iteration, action_prior_weight)
-
     def foot_contacts(self) -> np.ndarray:
         """Whether each foot geom (spec order) touches something, from the current contacts."""
         n = self.data.ncon

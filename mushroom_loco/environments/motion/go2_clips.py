@@ -5,15 +5,11 @@ in robots/go2/reference for sources and conversion.
 
 from __future__ import annotations
 
-from pathlib import Path
-
-from mushroom_loco import robots
-from mushroom_loco.datasets import TrajectoryDataset, load_dataset
+from mushroom_loco.datasets import TrajectoryDataset
+from mushroom_loco.environments.motion.clips import clip_folder, shipped_clip
 from mushroom_loco.registry import Registry
-from mushroom_loco.robots import get_robot
 
-CLIP_FOLDER = Path(robots.__file__).parent / "go2" / "reference"
-"""Where the clips lie: package data of the robot (``robots/go2/reference``)."""
+CLIP_FOLDER = clip_folder("go2")
 
 CLIP_SOURCES: Registry[str] = Registry("Go2 reference clip")
 """Clip name → the APEX ``imitation_data/`` file it was converted from."""
@@ -32,13 +28,8 @@ def clip_names() -> tuple[str, ...]:
 
 
 def reference_clip(name: str) -> TrajectoryDataset:
-    """The shipped clip ``name`` (one of :func:`clip_names`), loaded and validated against the Go2.
-
-    Raises :class:`~mushroom_loco.registry.UnknownNameError` (a KeyError and ValueError) listing the
-    valid names for an unknown one.
-    """
-    CLIP_SOURCES.get(name)
-    return load_dataset(CLIP_FOLDER / f"{name}.npz", robot=get_robot("go2"))
+    """The shipped clip ``name`` (one of :func:`clip_names`), validated against the Go2."""
+    return shipped_clip("go2", CLIP_SOURCES, name)
 
 
 __all__ = ["CLIP_SOURCES", "clip_names", "reference_clip"]

@@ -28,7 +28,11 @@ from dataclasses import dataclass, replace
 import mujoco
 import numpy as np
 
-from mushroom_loco.environments.core.registry import UnknownEnvironmentError, register_environment
+from mushroom_loco.environments.core.registry import (
+    UnknownEnvironmentError,
+    one_part_name,
+    register_environment,
+)
 from mushroom_loco.environments.core.single import LocoEnv
 from mushroom_loco.environments.core.worlds import WorldPieces
 from mushroom_loco.environments.mdp.commands import VelocityCommand
@@ -272,12 +276,7 @@ class UnitreeG1(LocoEnv):
 
     @classmethod
     def name_options(cls, task: str = "walk", *extra: str) -> dict:
-        if extra:
-            raise UnknownEnvironmentError(
-                f"expected a name 'UnitreeG1.<task>' (tasks: {', '.join(G1_TASKS.names())}), "
-                f"got extra parts {extra}"
-            )
-        return {"task": task}
+        return one_part_name("UnitreeG1", G1_TASKS, task, extra)
 
     @classmethod
     def registered_names(cls) -> tuple[str, ...]:

@@ -24,7 +24,11 @@ from dataclasses import dataclass, replace
 import mujoco
 import numpy as np
 
-from mushroom_loco.environments.core.registry import UnknownEnvironmentError, register_environment
+from mushroom_loco.environments.core.registry import (
+    UnknownEnvironmentError,
+    one_part_name,
+    register_environment,
+)
 from mushroom_loco.environments.core.single import LocoEnv
 from mushroom_loco.environments.core.worlds import WorldPieces
 from mushroom_loco.environments.mdp import locomotion_rewards  # noqa: F401  (registers the reward terms)
@@ -321,12 +325,7 @@ class UnitreeGo2(LocoEnv):
 
     @classmethod
     def name_options(cls, task: str = "trot", *extra: str) -> dict:
-        if extra:
-            raise UnknownEnvironmentError(
-                f"expected a name 'UnitreeGo2.<task>' (tasks: {', '.join(GO2_TASKS.names())}), "
-                f"got extra parts {extra}"
-            )
-        return {"task": task}
+        return one_part_name("UnitreeGo2", GO2_TASKS, task, extra)
 
     @classmethod
     def registered_names(cls) -> tuple[str, ...]:

@@ -1,13 +1,15 @@
 """The skeleton every study's ``experiment`` shares: the run folder opened on the whole
-configuration (``open_run``) and the training and evaluation envs built from one set of options
-(``train_eval_envs``), so a study declares only what is its own."""
+configuration, resumed or given a new trainer (``run_study``), and the training and evaluation envs
+built from one set of options (``train_eval_envs``), so a study declares only what is its own: its
+options, their checks, and how its trainer is built."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
-from mushroom_loco.experiments.common.runner import RESUMABLE_KEYS, ExperimentRunner
+from mushroom_loco.experiments.common.runner import RESUMABLE_KEYS, ExperimentRunner, Trainer
 
 EVAL_SEED_OFFSET = 100_000
 """Evaluation worlds are seeded ``seed + EVAL_SEED_OFFSET``: never the training worlds' streams."""
@@ -62,3 +64,34 @@ def train_eval_envs(
         **(eval_options or {}),
     )
     return env, eval_env
+
+
+def run_study(
+    arguments: dict,
+    record: dict,
+    best_metrics: dict[str, str],
+    build_trainer: Callable[[Path], Trainer],
+    log: Callable[[dict], str] | None = None,
+    resumable_keys: tuple[str, ...] = RESUMABLE_KEYS,
+) -> dict:
+    """The run of one study configuration: its folder opened on ``arguments`` (the experiment's
+    own, which name ``results_dir``, ``seed``, ``n_epochs``, ``checkpoint_every``, ``best_metric``
+    and ``torch_threads``) plus ``record`` (hyper-parameters, labels, effective configs); a done run
+    returns its last metrics, a killed one resumes exactly, a new one gets
+    ``build_trainer(run_dir)``. Returns the last epoch's metrics."""
+    runner = open_run(
+        arguments["results_dir"],
+        arguments["seed"],
+        {**arguments, **record},
+        arguments["n_epochs"],
+        arguments["checkpoint_every"],
+        arguments["best_metric"],
+        best_metrics,
+        resumable_keys,
+    )
+    if runner.done:
+        return runner.finished()
+    trainer = runner.begin(arguments["seed"], arguments["torch_threads"])
+    if trainer is None:
+        trainer = build_trainer(runner.run_dir)
+    return runner.run(trainer, log=log)
