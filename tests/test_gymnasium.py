@@ -181,7 +181,7 @@ def test_vector_env_steps_as_the_batched_env_with_masked_resets():
     ours = LocoVectorEnv(A1, n, autoreset_mode="Disabled", n_threads=1, horizon=6)
     batched = BatchedLocoEnv(A1, n, seed=2, n_threads=1, horizon=6)
     rng = np.random.default_rng(0)
-    np.testing.assert_array_equal(ours.reset(seed=2)[0], batched.reset())
+    np.testing.assert_array_equal(ours.reset(seed=2)[0], batched.reset()[0])
     n_resets = 0
     for _ in range(20):
         actions = rng.uniform(-1, 1, (n, 12))
@@ -196,7 +196,7 @@ def test_vector_env_steps_as_the_batched_env_with_masked_resets():
         done = terminated | truncated
         if done.any():
             n_resets += 1
-            np.testing.assert_array_equal(ours.reset(options={"reset_mask": done})[0], batched.reset(done))
+            np.testing.assert_array_equal(ours.reset(options={"reset_mask": done})[0], batched.reset(done)[0])
     assert n_resets > 0
     with pytest.raises(ValueError, match="reset_mask"):
         ours.reset(options={"reset_mask": np.ones(n + 1, dtype=bool)})
@@ -336,7 +336,7 @@ def test_bad_inputs_raise_clear_errors():
     with pytest.raises(TypeError, match="name"):
         LocoGymEnv(LocoEnv.make(A1), horizon=5)
     with pytest.raises(ValueError, match="LocoVectorEnv"):
-        LocoGymEnv(LocoEnv.make(A1, n_worlds=2, n_threads=1))
+        LocoGymEnv(BatchedLocoEnv(A1, 2, n_threads=1))
     with pytest.raises(TypeError, match="num_envs"):
         LocoVectorEnv(A1)
     with pytest.raises(ValueError, match="seed"):

@@ -35,7 +35,7 @@ def test_zoo_policy_loads_weights_only_and_walks(name):
     assert "optimizer" not in payload and all(not k.startswith("critics") for k in payload["policy"])
     policy = load_policy(name)
     assert isinstance(policy.agent, BatchedPPO)
-    metrics = policy.evaluate(n_envs=4, n_steps=1000, seed=7)
+    metrics = policy.evaluate(n_worlds=4, n_steps=1000, seed=7)
     min_r, tolerance = BOUNDS[name]
     assert metrics["episode_length"] == 1000.0 and metrics["fall_rate"] == 0.0
     assert metrics["R_min"] >= min_r

@@ -118,10 +118,10 @@ class LocoGymEnv(gymnasium.Env):
             env = LocoEnv.make(env, **env_kwargs)
         elif env_kwargs:
             raise TypeError(f"keyword arguments {sorted(env_kwargs)} go with an env name, not a built env")
+        if isinstance(env, BatchedLocoEnv):
+            raise ValueError(f"the env runs {env.n_worlds} worlds; use LocoVectorEnv for N worlds")
         if not isinstance(env, LocoEnv):
             raise TypeError(f"expected a registry name or a LocoEnv, got {type(env).__name__}")
-        if env.core.n_worlds != 1:
-            raise ValueError(f"the env runs {env.core.n_worlds} worlds; use LocoVectorEnv for N worlds")
         self.loco_env = env
         self.render_mode = render_mode
         self.observation_space = observation_box(env)

@@ -82,17 +82,23 @@ class ZooPolicy:
             options["init_fraction"] = 1.0  # the file holds the start fraction only
         return options
 
-    def make_env(self, n_worlds: int = 1, seed: int = 0, n_threads: int = 1):
+    def make_env(self, n_worlds: int = 1, seed: int = 0, n_threads: int = 1, *, n_envs: int | None = None):
+        """A ``BatchedLocoEnv`` of the entry's task and options (``n_envs``: the old name of N)."""
         from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
+        n_worlds = n_envs if n_envs is not None else n_worlds
         return BatchedLocoEnv(
             self.entry.env_name, n_worlds, seed=seed, n_threads=n_threads, **self.env_options()
         )
 
-    def evaluate(self, n_worlds: int = 8, n_steps: int = 1000, seed: int = 0) -> dict[str, float]:
+    def evaluate(
+        self, n_worlds: int = 8, n_steps: int = 1000, seed: int = 0, *, n_envs: int | None = None
+    ) -> dict[str, float]:
         """The entry's metrics measured again, deterministic, ``n_worlds`` worlds × ``n_steps``:
         ``WalkingEvaluator``'s (R, length, speed, touchdowns per foot), and for a "tracking" entry
-        also ``TrackingEvaluator``'s velocity and height RMS (APEX's Table 2) on a second env."""
+        also ``TrackingEvaluator``'s velocity and height RMS (APEX's Table 2) on a second env.
+        ``n_envs`` is the old name of ``n_worlds`` (the cards' metrics commands use it)."""
+        n_worlds = n_envs if n_envs is not None else n_worlds
         from mushroom_loco.evaluation.walking import WalkingEvaluator
 
         metrics = WalkingEvaluator(self.make_env(n_worlds, seed), n_steps)(self.agent)
