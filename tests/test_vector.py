@@ -139,6 +139,8 @@ def test_batched_env_is_built_from_pieces_not_from_a_single_env():
     assert batched.info.horizon == 50 and batched.dt == pytest.approx(0.01)
     assert not hasattr(batched, "env")
     assert batched.task == "8dir_any_yaw" and batched.reference is None  # the task's parts
+    with pytest.raises(ValueError, match="already run an env"):
+        BatchedLocoEnv(pieces, 2, seed=1)  # hooks and control modes hold one env's worlds
     with pytest.raises(TypeError, match="unknown env options"):
         BatchedLocoEnv(ENV, 2, horizn=50)
     with pytest.warns(DeprecationWarning, match="n_worlds"):

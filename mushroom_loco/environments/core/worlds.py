@@ -57,6 +57,9 @@ def _model_changes(base: mujoco.MjModel, model: mujoco.MjModel) -> dict[str, np.
     }
 
 
+IN_USE = "these WorldPieces already run an env; build fresh ones for each env (pieces_of)"
+
+
 class ActionError(ValueError):
     """An action of the wrong shape or with NaN/inf entries."""
 
@@ -71,6 +74,8 @@ class WorldPieces:
     returns, other groups (e.g. "critic", "discriminator") come in ``info["obs_<group>"]``.
     ``task_parts`` names what callers look up on a built env (the task's name, its reference or
     tracking hook, wrist forces): the faces hand them out as attributes (``env.reference``).
+    Pieces run one env: hooks, control modes and rewards keep per-world state, so each env gets
+    pieces of its own (``pieces_of(name)`` builds fresh ones).
     """
 
     robot: RobotSpec
@@ -93,10 +98,23 @@ class WorldPieces:
     gamma: float = 0.99
     task_parts: dict[str, object] = field(default_factory=dict)
 
+    def claim(self) -> None:
+        """Mark these pieces as running an env; a second claim (or changing claimed pieces) is a
+        ValueError, since hooks, control modes and rewards keep that env's per-world state."""
+        if getattr(self, "_in_use", False):
+            raise ValueError(
+                "these WorldPieces already run an env; build fresh ones for each env (pieces_of)"
+            )
+        self._in_use = True
+
     def with_options(self, **options) -> WorldPieces:
         """These pieces changed by a caller's options: ``hooks`` run after the task's own,
         ``observation_groups`` join (or replace) groups, ``observation_parts`` replaces the policy
         group, any other field is replaced. An unknown option is a TypeError naming the valid ones."""
+        if getattr(self, "_in_use", False):
+            raise ValueError(
+                "these WorldPieces already run an env; build fresh ones for each env (pieces_of)"
+            )
         if not options:
             return self
         changes = dict(options)
@@ -140,6 +158,7 @@ class LocoWorlds:
             raise ValueError(f"need n_worlds >= 1 and n_threads >= 1, got {n_worlds} and {n_threads}")
         if "policy" not in pieces.observations:
             raise ValueError(f"observation groups need a 'policy' group, got {list(pieces.observations)}")
+        pieces.claim()
         self.pieces = pieces
         self.robot, self.control, self.goal_space = pieces.robot, pieces.control, pieces.goal
         self.reward = pieces.reward if pieces.reward is not None else Reward()
