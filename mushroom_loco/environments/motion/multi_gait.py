@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from mushroom_loco.datasets import concatenate
 from mushroom_loco.environments.motion.reference import ReferenceMotion
 
 if TYPE_CHECKING:
@@ -83,8 +84,6 @@ class MultiGaitReference(ReferenceMotion):
         self.switch_interval = switch_interval
         self.observed_phase = observed_phase
         self.held: float | None = None
-        from mushroom_loco.datasets import concatenate  # datasets import the environments package: late
-
         super().__init__(concatenate(self.clips), rsi=rsi, commands_from_clip=commands_from_clip)
 
     # phase <-> gait ----------------------------------------------------------------------------

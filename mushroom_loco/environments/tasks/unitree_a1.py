@@ -20,6 +20,7 @@ from mushroom_loco.environments.mdp.initial_state import DatasetStates, DefaultP
 from mushroom_loco.environments.mdp.observation import DEFAULT_PARTS
 from mushroom_loco.environments.mdp.rewards import Reward
 from mushroom_loco.environments.mdp.termination import FallLimits
+from mushroom_loco.environments.tasks.a1_reference import imitation_reward_groups, reference_hook
 from mushroom_loco.registry import Registry
 from mushroom_loco.robots import get_robot
 
@@ -110,8 +111,6 @@ class UnitreeA1(LocoEnv):
         env_reward = Reward(reward)
         tracked = None
         if reference is not None:
-            from mushroom_loco.environments.tasks.a1_reference import imitation_reward_groups, reference_hook
-
             tracked = reference_hook(reference)
             hooks += (tracked,)
             policy = DEFAULT_PARTS + ("phase",)

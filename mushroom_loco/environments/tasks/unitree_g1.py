@@ -28,6 +28,7 @@ from dataclasses import dataclass, replace
 import mujoco
 import numpy as np
 
+from mushroom_loco.datasets import load_dataset, resample
 from mushroom_loco.environments.core.registry import (
     UnknownEnvironmentError,
     one_part_name,
@@ -41,6 +42,7 @@ from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
 from mushroom_loco.environments.mdp.initial_state import DefaultPose
 from mushroom_loco.environments.mdp.rewards import Reward
 from mushroom_loco.environments.mdp.termination import FallLimits
+from mushroom_loco.environments.motion.g1_clips import reference_clip
 from mushroom_loco.environments.motion.reference import ReferenceMotion
 from mushroom_loco.environments.motion.tracking import (
     REFERENCE_DIFF_TERMS,
@@ -49,6 +51,8 @@ from mushroom_loco.environments.motion.tracking import (
     TrackingOptions,
 )
 from mushroom_loco.environments.tasks import humanoid_observation  # noqa: F401  (registers the terms)
+from mushroom_loco.environments.tasks.steering import MIMICKIT_WEIGHTS, SteeringCommand
+from mushroom_loco.environments.tasks.wrist_forces import CONFIGURATIONS, ForceCurriculum, WristForces
 from mushroom_loco.registry import Registry
 from mushroom_loco.robots import RobotSpec, get_robot
 from mushroom_loco.robots.spec import FREE_NQ
@@ -131,11 +135,7 @@ def load_clip(clip):
     """A clip by name from robots/g1/reference, a path to a dataset ``.npz``, or a ``TrajectoryDataset``."""
     if isinstance(clip, str | os.PathLike):
         if str(clip).endswith(".npz"):
-            from mushroom_loco.datasets import load_dataset  # loads datasets: import late
-
             return load_dataset(clip, robot=get_robot("g1"))
-        from mushroom_loco.environments.motion.g1_clips import reference_clip
-
         return reference_clip(str(clip))
     return clip
 
@@ -207,8 +207,6 @@ class UnitreeG1(LocoEnv):
         reward = None
         if g1_task.steering:
             # MimicKit's steering weights: r_task = 0.7 r_vel + 0.3 r_face (MAP gives none)
-            from mushroom_loco.environments.tasks.steering import MIMICKIT_WEIGHTS, SteeringCommand
-
             hooks.append(SteeringCommand(**(steering or {})))
             policy = policy + ("goal",)
             reward = Reward(groups={"task": dict(MIMICKIT_WEIGHTS)})
@@ -252,8 +250,6 @@ class UnitreeG1(LocoEnv):
 
     @staticmethod
     def _at_policy_rate(clip):
-        from mushroom_loco.datasets import resample
-
         rate = 1.0 / (PHYSICS_TIMESTEP * N_SUBSTEPS)
         if clip.robot != "g1":
             raise ValueError(f"the G1 env needs a G1 reference clip, got one for {clip.robot!r}")
@@ -263,8 +259,6 @@ class UnitreeG1(LocoEnv):
     def _forces(forces, mode: str, curriculum: tuple[int, int] | None):
         if forces is None:
             return None
-        from mushroom_loco.environments.tasks.wrist_forces import CONFIGURATIONS, ForceCurriculum, WristForces
-
         if isinstance(forces, WristForces):
             return forces
         if not isinstance(forces, str) or forces not in CONFIGURATIONS:

@@ -43,6 +43,7 @@ from mushroom_loco.environments.mdp.randomization import (
 )
 from mushroom_loco.environments.mdp.rewards import Reward
 from mushroom_loco.environments.mdp.termination import FallLimits
+from mushroom_loco.environments.motion.go2_clips import reference_clip
 from mushroom_loco.environments.motion.multi_gait import MultiGaitReference
 from mushroom_loco.environments.motion.reference import ReferenceMotion
 from mushroom_loco.environments.motion.tracking import (
@@ -231,10 +232,6 @@ class UnitreeGo2(LocoEnv):
         if gait_switch_interval is not None and not go2_task.gaits:
             raise ValueError(f"gait_switch_interval needs a task of several gaits, not {task!r}")
         if go2_task.gaits:
-            from mushroom_loco.environments.motion.go2_clips import (
-                reference_clip,  # loads datasets: import late
-            )
-
             clips = [(name, reference_clip(name)) for name in go2_task.gaits]
             # the authors' multi-skill code observes one constant phase per skill, so a held φ is
             # exactly what training showed
@@ -246,10 +243,6 @@ class UnitreeGo2(LocoEnv):
             )
             hooks.append(reference)
         elif go2_task.clip is not None:
-            from mushroom_loco.environments.motion.go2_clips import (
-                reference_clip,  # loads datasets: import late
-            )
-
             reference = ReferenceMotion(reference_clip(go2_task.clip), rsi=reference_state_init)
             hooks.append(reference)
         else:
