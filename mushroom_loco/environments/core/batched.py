@@ -67,6 +67,20 @@ class BatchedLocoEnv(WorldsFace):
         self.observation = self.core.observation  # the policy group
         self.info: MDPInfo = mdp_info_of(pieces, self.core.observation)
 
+    def __setstate__(self, state: dict) -> None:
+        """Batched envs pickled before 0.2 wrapped an N-world ``LocoEnv`` (``env``): take its
+        pieces of the face and its task's attributes as the task parts."""
+        if "env" in state:
+            inner = state.pop("env")
+            state["n_worlds"] = state.pop("n_envs")
+            core = state["core"]
+            for name in ("robot", "control", "goal_space", "layout"):
+                state[name] = getattr(inner, name)
+            state["observations"], state["observation"] = core.observations, core.observation
+            old_parts = ("task", "reference", "tracking", "tracks", "wrist_forces")
+            core.pieces.task_parts = {k: v for k, v in vars(inner).items() if k in old_parts}
+        self.__dict__.update(state)
+
     @property
     def n_envs(self) -> int:
         """N under mushroom-rl's name for it (``VectorizedEnvironment``)."""

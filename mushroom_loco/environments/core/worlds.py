@@ -22,7 +22,7 @@ import copy
 from collections import deque
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import MISSING, dataclass, field, fields, replace
 
 import mujoco
 import numpy as np
@@ -136,6 +136,14 @@ class WorldPieces:
             if name in changes:
                 changes[name] = tuple(changes[name])
         return replace(self, **changes)
+
+    def __setstate__(self, state: dict) -> None:
+        """Pieces pickled before 0.2 lack the clocks and ``task_parts``: their defaults (the worlds
+        that hold them put their own clocks back, ``LocoWorlds.__setstate__``)."""
+        for f in fields(self):
+            if f.name not in state:
+                state[f.name] = f.default_factory() if f.default_factory is not MISSING else f.default
+        self.__dict__.update(state)
 
 
 class LocoWorlds:
@@ -252,6 +260,7 @@ class LocoWorlds:
         state.setdefault("terminations", ())  # snapshots written before terminations and hook state
         state.setdefault("hook_state", {})
         self.__dict__.update(state)
+        self._restore_clocks()
         if state["models"] is None:
             self.models = [self.model] * self.n_worlds
         else:
@@ -269,6 +278,12 @@ class LocoWorlds:
             mujoco.mj_forward(model, data)  # derived quantities; the next step recomputes them anyway
             self.datas.append(data)
         self._pool = ThreadPoolExecutor(self._n_pool_threads) if self._n_pool_threads > 0 else None
+
+    def _restore_clocks(self) -> None:
+        """Snapshots of before 0.2 kept the clocks on the worlds only: put them on the pieces."""
+        pieces = self.pieces
+        pieces.timestep = float(self.model.opt.timestep)
+        pieces.n_substeps, pieces.horizon = self.n_substeps, self.horizon
 
     # reset and step ----------------------------------------------------------------------------
     def reset(self, mask: np.ndarray | None = None, states: list | None = None) -> tuple[np.ndarray, dict]:
