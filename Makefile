@@ -6,7 +6,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export MUJOCO_GL ?= egl
 
-.PHONY: venv demo env-demo test test-all bench lint clean
+.PHONY: venv demo env-demo test test-all test-warp bench lint clean
 
 venv: $(STAMP)
 
@@ -28,6 +28,12 @@ test: $(STAMP)
 
 test-all: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# the warp physics backend on Warp's CPU device (installs mujoco-warp + warp-lang, ~420 MB, once;
+# the first run compiles Warp's kernels, ~25 s here, cached in ~/.cache/warp)
+test-warp: $(STAMP)
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[warp]"
+	$(BIN)/python -m pytest -q -m warp
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/env_step.py

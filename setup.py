@@ -55,6 +55,8 @@ setup(
     extras_require={
         # Gymnasium adapters (mushroom_loco.adapters); Stable-Baselines3 only for its smoke test
         "gymnasium": ["gymnasium>=1.0"],
+        # the warp physics backend (environments.core.warp_physics): MuJoCo Warp on CUDA or Warp's CPU
+        "warp": ["mujoco-warp==4.0.0", "warp-lang>=1.15"],
         "dev": ["pytest>=8", "ruff>=0.5", "gymnasium>=1.0", "stable-baselines3>=2.3", "build>=1.2"],
     },
 )

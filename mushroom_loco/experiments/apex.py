@@ -24,7 +24,7 @@ from mushroom_loco.environments.mdp.randomization import APEX_RANDOMIZATION
 from mushroom_loco.evaluation.tracking import TrackingEvaluator
 from mushroom_loco.experiments.common.options import HyperParameters
 from mushroom_loco.experiments.common.runner import check_counts
-from mushroom_loco.experiments.common.study import run_study, train_eval_envs
+from mushroom_loco.experiments.common.study import physics_options, run_study, train_eval_envs
 from mushroom_loco.experiments.common.style import Method, reference_library, style_reward
 from mushroom_loco.experiments.common.style import discriminator_config as method_discriminator
 from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
@@ -120,6 +120,8 @@ def experiment(
     eval_pushes: bool = False,
     pd_law: str = "python",
     physics_threads: int = 1,
+    backend: str = "mujoco",
+    device: str = "",
     checkpoint_every: int = 5,
     best_metric: str = "vel_rms",
     torch_threads: int = 1,
@@ -146,6 +148,8 @@ def experiment(
         eval_pushes: pushes while evaluating (off: Table 2 measures tracking, not recovery);
         pd_law: python | actuator, where the PD + prior law runs (``UnitreeGo2``);
         physics_threads: threads stepping each batched env's physics;
+        backend: mujoco | warp, the physics of the training and evaluation envs (warp: MuJoCo Warp);
+        device: the warp backend's device (cuda, cpu; empty: CUDA if there is one);
         checkpoint_every: epochs between checkpoints (agent_epoch_<E>.pt and the resume point);
         best_metric: vel_rms | height_rms | episode_length picks ``agent_best.pt``;
         torch_threads: torch's intra-op threads;
@@ -157,6 +161,7 @@ def experiment(
             and labels (recorded only).
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
+    physics = physics_options(arguments)
     hyper, labels = HYPER_PARAMETERS.split(options)
     chosen = METHODS.get(method)
     check_counts(
@@ -190,6 +195,7 @@ def experiment(
             train_options={"pushes": pushes},
             eval_options={"pushes": eval_pushes},
             **env_options,
+            **physics,
         )
         agent = BatchedPPO(env.info, config, critic_obs_dim=env.observations["critic"].dim, seed=seed)
         style = style_reward(chosen, disc_config, env, seed) if disc_config else None

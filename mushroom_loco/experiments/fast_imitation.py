@@ -35,7 +35,7 @@ from mushroom_loco.evaluation.walking import WalkingEvaluator, gait_statistics
 from mushroom_loco.experiments.common.demonstrations import demonstrations_for
 from mushroom_loco.experiments.common.options import HyperParameters
 from mushroom_loco.experiments.common.runner import check_counts, write_json
-from mushroom_loco.experiments.common.study import run_study, train_eval_envs
+from mushroom_loco.experiments.common.study import physics_options, run_study, train_eval_envs
 from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
 
 # the state-only members of the GAIL family and AMP: their presets (adversarial.PRESETS)
@@ -89,6 +89,8 @@ def experiment(
     n_eval_envs: int = 8,
     n_eval_steps: int = 1000,
     physics_threads: int = 1,
+    backend: str = "mujoco",
+    device: str = "",
     checkpoint_every: int = 1,
     best_metric: str = "R",
     torch_threads: int = 1,
@@ -131,6 +133,8 @@ def experiment(
         n_eval_envs: worlds of the evaluation (deterministic policy, dataset starts);
         n_eval_steps: steps of each evaluation (the thesis's 1000);
         physics_threads: threads stepping the batched physics;
+        backend: mujoco | warp, the physics of the training and evaluation envs (warp: MuJoCo Warp);
+        device: the warp backend's device (cuda, cpu; empty: CUDA if there is one);
         checkpoint_every: epochs between checkpoints (agent_epoch_<E>.pt and the resume point);
         best_metric: R | episode_length picks ``agent_best.pt``;
         torch_threads: torch's intra-op threads;
@@ -140,6 +144,7 @@ def experiment(
             of ``DiscriminatorConfig`` (left at their defaults: the algorithm's preset) and labels.
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
+    physics = physics_options(arguments)
     hyper, labels = HYPER_PARAMETERS.split(options)
     _check_options(algorithm, style_scale, disc_frames, bc_epochs, air_time_reward, task_reward)
     check_counts(
@@ -172,7 +177,9 @@ def experiment(
         if dataset.contacts is not None:  # the expert's cadence, to read the policy's against
             write_json(run_dir / "expert_gait.json", gait_statistics(dataset))
         env_options = _env_options(tracking, dataset, disc_parts, task_reward, air_time_reward)
-        env, eval_env = train_eval_envs(env_name, n_envs, n_eval_envs, seed, physics_threads, **env_options)
+        env, eval_env = train_eval_envs(
+            env_name, n_envs, n_eval_envs, seed, physics_threads, **env_options, **physics
+        )
         agent = BatchedPPO(env.info, ppo_config, seed=seed)
         if bc_epochs > 0:
             warm_start(agent, env, dataset, bc_epochs, seed, run_dir)

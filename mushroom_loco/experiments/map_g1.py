@@ -25,7 +25,7 @@ from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.evaluation.map_metrics import MapEvaluator
 from mushroom_loco.experiments.common.options import HyperParameters
 from mushroom_loco.experiments.common.runner import check_counts
-from mushroom_loco.experiments.common.study import run_study, train_eval_envs
+from mushroom_loco.experiments.common.study import physics_options, run_study, train_eval_envs
 from mushroom_loco.experiments.common.style import Method, discriminator_config, style_reward
 from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
 from mushroom_loco.registry import Registry
@@ -134,6 +134,8 @@ def experiment(
     n_eval_envs: int = 16,
     n_eval_steps: int = 300,
     physics_threads: int = 1,
+    backend: str = "mujoco",
+    device: str = "",
     checkpoint_every: int = 5,
     best_metric: str = "episode_length",
     torch_threads: int = 1,
@@ -161,6 +163,8 @@ def experiment(
         n_eval_envs: worlds of each evaluation;
         n_eval_steps: control steps of each evaluation (300: 10 s);
         physics_threads: threads stepping each batched env's physics;
+        backend: mujoco | warp, the physics of the training and evaluation envs (warp: MuJoCo Warp);
+        device: the warp backend's device (cuda, cpu; empty: CUDA if there is one);
         checkpoint_every: epochs between checkpoints;
         best_metric: episode_length | body_pos_error | pose_error picks ``agent_best.pt``;
         torch_threads: torch's intra-op threads;
@@ -170,6 +174,7 @@ def experiment(
             ``DiscriminatorConfig`` (left at their defaults: the method's preset) and labels.
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
+    physics = physics_options(arguments)
     hyper, labels = HYPER_PARAMETERS.split(options)
     chosen = METHODS.get(method)
     check_counts(
@@ -193,7 +198,14 @@ def experiment(
 
     def build(run_dir: Path) -> MapTrainer:
         env, eval_env = train_eval_envs(
-            env_name, n_envs, n_eval_envs, seed, physics_threads, train_options=training_forces, **shared
+            env_name,
+            n_envs,
+            n_eval_envs,
+            seed,
+            physics_threads,
+            train_options=training_forces,
+            **shared,
+            **physics,
         )
         agent = BatchedPPO(env.info, config, critic_obs_dim=env.observations["critic"].dim, seed=seed)
         # per control step: MAP's rewards are not per second

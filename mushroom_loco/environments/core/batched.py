@@ -31,6 +31,8 @@ class BatchedLocoEnv(WorldsFace):
         n_worlds (int): number of worlds N;
         seed (int, 0): world i draws from ``np.random.default_rng(seed + i)``;
         n_threads (int, 2): threads stepping physics (worlds are split into that many chunks);
+        backend (str, "mujoco"): "mujoco" or "warp" (MuJoCo Warp, ``core.warp_physics``);
+        device (str, None): the warp backend's device ("cuda", "cpu"; None: CUDA if there is one);
         **options: the task's options and ``WorldPieces`` fields (dataset, reward, horizon,
             hooks, ...), as ``LocoEnv.make`` takes them.
 
@@ -44,6 +46,8 @@ class BatchedLocoEnv(WorldsFace):
         seed: int = 0,
         n_threads: int = 2,
         *,
+        backend: str = "mujoco",
+        device: str | None = None,
         n_envs: int | None = None,
         **options,
     ) -> None:
@@ -60,7 +64,9 @@ class BatchedLocoEnv(WorldsFace):
             pieces = env.with_options(**options)
         else:
             pieces = pieces_of(env, **options)
-        self.core = LocoWorlds(pieces, n_worlds, seed=seed, n_threads=n_threads)
+        self.core = LocoWorlds(
+            pieces, n_worlds, seed=seed, n_threads=n_threads, backend=backend, device=device
+        )
         self.n_worlds = int(n_worlds)
         self.robot, self.control, self.goal_space = pieces.robot, pieces.control, pieces.goal
         self.layout, self.observations = self.core.layout, self.core.observations

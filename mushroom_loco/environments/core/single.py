@@ -84,16 +84,24 @@ class LocoEnv(WorldsFace, Environment):
 
     Args:
         pieces (WorldPieces): robot, MDP terms, hooks, clocks (a task's ``pieces(...)``);
-        seed (int, None): seed of the world's random generator.
+        seed (int, None): seed of the world's random generator;
+        backend (str, "mujoco"), device (str, None): the physics engine (``LocoWorlds``).
 
     Subclasses are the registered robot tasks: ``UnitreeA1(task, control, seed=..., **options)``
     builds ``UnitreeA1.pieces(task, control, **options)``.
     """
 
-    def __init__(self, pieces: WorldPieces, *, seed: int | None = None) -> None:
+    def __init__(
+        self,
+        pieces: WorldPieces,
+        *,
+        seed: int | None = None,
+        backend: str = "mujoco",
+        device: str | None = None,
+    ) -> None:
         if not isinstance(pieces, WorldPieces):
             raise TypeError(f"LocoEnv is built from WorldPieces (a task's pieces(...)), got {pieces!r}")
-        self.core = LocoWorlds(pieces, n_worlds=1, seed=seed, n_threads=1)
+        self.core = LocoWorlds(pieces, n_worlds=1, seed=seed, n_threads=1, backend=backend, device=device)
         self.robot, self.control, self.goal_space = pieces.robot, pieces.control, pieces.goal
         self.reward_fn = self.core.reward
         self.layout, self.observation = self.core.layout, self.core.observation

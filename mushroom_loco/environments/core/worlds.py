@@ -28,6 +28,7 @@ import mujoco
 import numpy as np
 
 from mushroom_loco.environments.core.model import build_model
+from mushroom_loco.environments.core.warp_physics import WarpBackendError, WarpPhysics
 from mushroom_loco.environments.mdp.control import ControlMode
 from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
 from mushroom_loco.environments.mdp.hooks import Hook, TrainingProgress
@@ -57,6 +58,10 @@ def _model_changes(base: mujoco.MjModel, model: mujoco.MjModel) -> dict[str, np.
     }
 
 
+BACKENDS = ("mujoco", "warp")
+NO_WARP_MODELS = (
+    "per-world models (domain randomization) do not run on the warp backend yet; pass randomization=None"
+)
 IN_USE = "these WorldPieces already run an env; build fresh ones for each env (pieces_of)"
 
 
@@ -153,12 +158,23 @@ class LocoWorlds:
         pieces (WorldPieces): robot, MDP terms, hooks, contact model and clocks;
         n_worlds (int, 1): N;
         seed (int, None): world i draws from ``np.random.default_rng(seed + i)``;
-        n_threads (int, 2): threads stepping physics (worlds are dealt round-robin to them).
+        n_threads (int, 2): threads stepping physics (worlds are dealt round-robin to them);
+        backend (str, "mujoco"): "mujoco" (C MuJoCo, ``mj_step`` per world on threads) or "warp"
+            (MuJoCo Warp, all worlds at once; ``warp_physics.WarpPhysics``);
+        device (str, None): the warp backend's device ("cuda", "cpu"; None: CUDA if there is one).
     """
 
     def __init__(
-        self, pieces: WorldPieces, n_worlds: int = 1, seed: int | None = None, n_threads: int = 2
+        self,
+        pieces: WorldPieces,
+        n_worlds: int = 1,
+        seed: int | None = None,
+        n_threads: int = 2,
+        backend: str = "mujoco",
+        device: str | None = None,
     ) -> None:
+        if backend not in BACKENDS:
+            raise ValueError(f"unknown physics backend {backend!r}; expected one of {BACKENDS}")
         timestep, n_substeps, horizon = pieces.timestep, pieces.n_substeps, pieces.horizon
         if n_substeps < 1 or not timestep > 0:
             raise ValueError(f"need n_substeps >= 1 and timestep > 0, got {n_substeps}, {timestep}")
@@ -168,6 +184,8 @@ class LocoWorlds:
             raise ValueError(f"observation groups need a 'policy' group, got {list(pieces.observations)}")
         pieces.claim()
         self.pieces = pieces
+        self.backend, self.device = backend, device
+        self._warp: WarpPhysics | None = None
         self.robot, self.control, self.goal_space = pieces.robot, pieces.control, pieces.goal
         self.reward = pieces.reward if pieces.reward is not None else Reward()
         self.hooks = tuple(pieces.hooks)
@@ -235,6 +253,7 @@ class LocoWorlds:
         # the calling thread steps the first chunk itself; the pool's threads step the others
         self._n_pool_threads = n_threads - 1
         self._pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
+        self._warp = self._warp_physics() if backend == "warp" else None
 
     # snapshots (exact resume) ------------------------------------------------------------------
     def __getstate__(self) -> dict:
@@ -254,6 +273,7 @@ class LocoWorlds:
         state["models"] = None if shared else [_model_changes(self.model, m) for m in self.models]
         state["_pool"] = None
         state["_view"] = None
+        state["_warp"] = None  # rebuilt from the worlds' states on load
         return state
 
     def __setstate__(self, state: dict) -> None:
@@ -278,6 +298,20 @@ class LocoWorlds:
             mujoco.mj_forward(model, data)  # derived quantities; the next step recomputes them anyway
             self.datas.append(data)
         self._pool = ThreadPoolExecutor(self._n_pool_threads) if self._n_pool_threads > 0 else None
+        self.backend, self.device = state.get("backend", "mujoco"), state.get("device")
+        self._warp = self._warp_physics() if self.backend == "warp" else None
+
+    def _warp_physics(self) -> WarpPhysics:
+        if self.control.per_substep:
+            raise WarpBackendError(
+                f"the {type(self.control).__name__} law runs in Python at every substep; on the warp "
+                "backend use its actuator form (pd_law='actuator', or the 'pd_actuator' control mode)"
+            )
+        if any(model is not self.model for model in self.models):
+            raise WarpBackendError(
+                "per-world models (domain randomization) do not run on the warp backend yet"
+            )
+        return WarpPhysics(self.model, self.datas, self.device)
 
     def _restore_clocks(self) -> None:
         """Snapshots of before 0.2 kept the clocks on the worlds only: put them on the pieces."""
@@ -310,6 +344,8 @@ class LocoWorlds:
         self.reward.reset(ids)
         for hook in self.hooks:
             hook.on_reset(self, ids)
+        if self._warp is not None:
+            self._warp.load(self.datas, ids)
         view = self.view()
         info = {f"obs_{group}": obs(view) for group, obs in self.observations.items() if group != "policy"}
         return self.observation(view), info
@@ -480,6 +516,8 @@ class LocoWorlds:
         for i in ids:
             mujoco.mj_forward(self.models[i], self.datas[i])
             self.qpos[i], self.qvel[i] = self.datas[i].qpos, self.datas[i].qvel
+        if self._warp is not None:
+            self._warp.load(self.datas, ids)
         self._view = None
 
     def set_goal(self, ids: np.ndarray, goals: np.ndarray) -> None:
@@ -490,6 +528,8 @@ class LocoWorlds:
 
     def own_models(self) -> None:
         """Give every world its own copy of the model (per-world masses, friction, gains)."""
+        if self.backend == "warp":
+            raise WarpBackendError(NO_WARP_MODELS)
         if self.models[0] is self.model:
             self.models = [copy.copy(self.model) for _ in range(self.n_worlds)]
 
@@ -533,6 +573,11 @@ class LocoWorlds:
         return np.array([data.actuator_force for data in self.datas])
 
     def _run_physics(self, active: np.ndarray | None) -> None:
+        if self._warp is not None:
+            self._warp.step(self.datas, self._ctrl, self.n_substeps, active)
+            for i in range(self.n_worlds) if active is None else np.flatnonzero(active):
+                self.qpos[i], self.qvel[i] = self.datas[i].qpos, self.datas[i].qvel
+            return
         chunks = self._chunk_lists if active is None else [chunk[active[chunk]] for chunk in self._chunks]
         step = self._step_substep_law if self.control.per_substep else self._step_actuators
         others = [] if self._pool is None else [self._pool.submit(step, c) for c in chunks[1:] if len(c)]

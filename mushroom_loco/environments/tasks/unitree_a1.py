@@ -71,9 +71,16 @@ class UnitreeA1(LocoEnv):
     """
 
     def __init__(
-        self, task: str = "straight", control: str = "torque", *, seed: int | None = None, **options
-    ):
-        super().__init__(self.pieces(task, control, **options), seed=seed)
+        self,
+        task: str = "straight",
+        control: str = "torque",
+        *,
+        seed: int | None = None,
+        backend: str = "mujoco",
+        device: str | None = None,
+        **options,
+    ) -> None:
+        super().__init__(self.pieces(task, control, **options), seed=seed, backend=backend, device=device)
 
     @classmethod
     def pieces(

@@ -168,8 +168,10 @@ class UnitreeG1(LocoEnv):
     (whether the policy tracks it) and ``wrist_forces`` (the ``WristForces`` hook or None).
     """
 
-    def __init__(self, task: str = "walk", *, seed: int | None = None, **options) -> None:
-        super().__init__(self.pieces(task, **options), seed=seed)
+    def __init__(
+        self, task: str = "walk", *, seed: int | None = None, backend: str = "mujoco", device=None, **options
+    ) -> None:
+        super().__init__(self.pieces(task, **options), seed=seed, backend=backend, device=device)
 
     @classmethod
     def pieces(

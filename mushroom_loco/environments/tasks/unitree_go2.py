@@ -203,8 +203,10 @@ class UnitreeGo2(LocoEnv):
     and ``tracking`` (its ``ReferenceTracking``, None unless ``tracking``).
     """
 
-    def __init__(self, task: str = "trot", *, seed: int | None = None, **options) -> None:
-        super().__init__(self.pieces(task, **options), seed=seed)
+    def __init__(
+        self, task: str = "trot", *, seed: int | None = None, backend: str = "mujoco", device=None, **options
+    ) -> None:
+        super().__init__(self.pieces(task, **options), seed=seed, backend=backend, device=device)
 
     @classmethod
     def pieces(

@@ -9,6 +9,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.environments.core.worlds import BACKENDS
 from mushroom_loco.experiments.common.runner import RESUMABLE_KEYS, ExperimentRunner, Trainer
 
 EVAL_SEED_OFFSET = 100_000
@@ -95,3 +96,19 @@ def run_study(
     if trainer is None:
         trainer = build_trainer(runner.run_dir)
     return runner.run(trainer, log=log)
+
+
+def physics_options(arguments: dict) -> dict:
+    """The envs' physics backend options of an experiment's ``backend`` and ``device`` arguments
+    ("" device: the backend's default), checked before any work. Left at the C MuJoCo default they
+    are taken out of ``arguments``, so run folders written before the option existed still resume."""
+    backend, device = arguments.get("backend", "mujoco"), arguments.get("device", "")
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}; expected one of {BACKENDS}")
+    if backend == "mujoco":
+        if device:
+            raise ValueError(f"device={device!r} is an option of the warp backend; pass backend='warp'")
+        arguments.pop("backend", None)
+        arguments.pop("device", None)
+        return {}
+    return {"backend": backend, "device": device or None}

@@ -1,0 +1,140 @@
+"""The MuJoCo Warp physics of ``LocoWorlds(backend="warp")``: all N worlds in one ``mjw.Data``.
+
+First slice of the GPU backend (issue 26): Warp steps the physics of every world at once; the
+worlds' ``MjData`` stay the host mirror that observation, reward and termination terms, hooks and
+snapshots read, refreshed after every control step (qpos, qvel, act, time, the warm start, then
+``mj_forward`` for contacts, actuator forces and body positions). So every term, hook and exact
+resume work unchanged; what this slice does not do yet is keep the data on the device (the
+per-step host round trip is the price, measured in docs/results/warp_spike/). Worlds outside a
+step's mask are restored from their mirrors after the batched step, so they do not advance.
+``actuator_force`` is Warp's (the last substep's, as ``mj_step`` leaves it in C); contacts come
+from ``mj_forward`` of the new state, where C MuJoCo's ``mj_step`` leaves those of the last
+substep's start: a contact that begins or ends within that substep can differ (foot-contact terms).
+
+Not on this backend yet (a clear error names each): per-substep control laws in Python (use the
+actuator form, e.g. ``pd_law="actuator"``), per-world models (domain randomization).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import mujoco
+import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+# the state a world carries between control steps, mirrored both ways
+_STATE_FIELDS = ("qpos", "qvel", "act", "qacc_warmstart")
+# model fields control modes rewrite between steps (the actuator PD law's prior weight)
+_LIVE_MODEL_FIELDS = ("actuator_gainprm", "actuator_biasprm")
+# contacts and constraint rows reserved per world (the A1, Go2 and G1 need < 40 contacts each)
+CONTACTS_PER_WORLD = 64
+CONSTRAINTS_PER_WORLD = 256
+
+
+class WarpBackendError(ValueError):
+    """An option the warp backend does not run (yet), or mujoco-warp missing."""
+
+
+def _import_warp():
+    try:
+        import mujoco_warp as mjw
+        import warp as wp
+    except ImportError as error:  # pragma: no cover - depends on the installation
+        raise WarpBackendError(
+            "backend='warp' needs mujoco-warp and warp-lang: pip install 'mushroom_loco[warp]'"
+        ) from error
+    return wp, mjw
+
+
+class WarpPhysics:
+    """N worlds of ``model`` on one Warp device, mirrored into the host ``datas``.
+
+    Args:
+        model (MjModel): the shared model of the worlds;
+        datas (list[MjData]): the worlds' host mirrors (their state is loaded now);
+        device (str, None): "cuda", "cuda:1", "cpu"; None: CUDA when there is one, else the CPU.
+    """
+
+    def __init__(self, model: mujoco.MjModel, datas: Sequence[mujoco.MjData], device: str | None = None):
+        wp, mjw = _import_warp()
+        self._wp, self._mjw = wp, mjw
+        self.host_model = model
+        self.n_worlds = len(datas)
+        name = device or ("cuda" if wp.is_cuda_available() else "cpu")
+        try:
+            self.device = wp.get_device(name)
+        except Exception as error:  # warp raises RuntimeError/ValueError for unknown devices
+            raise WarpBackendError(f"no Warp device {name!r}: {error}") from error
+        n = self.n_worlds
+        with wp.ScopedDevice(self.device):
+            self.model = mjw.put_model(model)
+            self.data = mjw.put_data(
+                model,
+                datas[0],
+                nworld=n,
+                nconmax=CONTACTS_PER_WORLD * n,
+                njmax=CONSTRAINTS_PER_WORLD * n,
+            )
+        self._written = {name: getattr(model, name).copy() for name in _LIVE_MODEL_FIELDS}
+        self.load(datas, np.arange(n))
+
+    @property
+    def device_name(self) -> str:
+        return str(self.device)
+
+    def load(self, datas: Sequence[mujoco.MjData], ids: np.ndarray) -> None:
+        """Copy the host state of worlds ``ids`` (after a reset or a hook's edit) to the device."""
+        ids = np.asarray(ids, dtype=int)
+        if not len(ids):
+            return
+        for name in (*_STATE_FIELDS, "time"):
+            rows = getattr(self.data, name).numpy()
+            for i in ids:
+                rows[i] = getattr(datas[i], name)
+            self._assign(name, rows)
+
+    def step(
+        self, datas: Sequence[mujoco.MjData], ctrl: np.ndarray, n_substeps: int, active: np.ndarray | None
+    ) -> None:
+        """``n_substeps`` physics steps of every world under ``ctrl`` (N, nu) and the mirrors'
+        ``xfrc_applied``; worlds outside ``active`` are put back as they were."""
+        self._sync_model()
+        self._assign("ctrl", np.asarray(ctrl, dtype=float))
+        self._assign("xfrc_applied", np.stack([data.xfrc_applied for data in datas]))
+        with self._wp.ScopedDevice(self.device):
+            for _ in range(n_substeps):
+                self._mjw.step(self.model, self.data)
+        stepped = np.arange(self.n_worlds) if active is None else np.flatnonzero(active)
+        state = {name: getattr(self.data, name).numpy() for name in (*_STATE_FIELDS, "time")}
+        forces = self.data.actuator_force.numpy()
+        for i in stepped:
+            data = datas[i]
+            for name, rows in state.items():
+                if name == "time":
+                    data.time = float(rows[i])
+                else:
+                    getattr(data, name)[:] = rows[i]
+            data.ctrl[:] = ctrl[i]
+            mujoco.mj_forward(self.host_model, data)  # contacts and kinematics of the new state
+            # as mj_step leaves it: the force of the last substep, not one of the new state
+            data.actuator_force[:] = forces[i]
+        if active is not None and not active.all():
+            self.load(datas, np.flatnonzero(~active))  # the masked-out worlds did not step
+
+    def _sync_model(self) -> None:
+        """The host model's live fields (rewritten by the control mode) onto the device model."""
+        for name, written in self._written.items():
+            now = getattr(self.host_model, name)
+            if not np.array_equal(now, written):
+                target = getattr(self.model, name)
+                target.assign(self._wp.array(now[None].copy(), dtype=target.dtype, device=self.device))
+                written[...] = now
+
+    def _assign(self, name: str, values: np.ndarray) -> None:
+        target = getattr(self.data, name)
+        if target.size == 0:
+            return
+        target.assign(self._wp.array(np.ascontiguousarray(values), dtype=target.dtype, device=self.device))

@@ -1,0 +1,155 @@
+"""The warp physics backend (MuJoCo Warp on Warp's CPU device here) against C MuJoCo.
+
+Skipped without mujoco-warp (``pip install -e '.[warp]'``, ``make test-warp``). The first run
+compiles Warp's kernels (~25 s here for the A1's, cached in ~/.cache/warp afterwards).
+
+Tolerances: Warp computes in float32, C MuJoCo in float64; from the same state and controls the
+two agree to ~1e-6 in qpos until contacts change (docs/results/warp_spike/), so the comparisons
+run a few control steps of small actions from the reset state, where observations agree within
+1e-4 (velocities carry the float32 error of 10 substeps), absorbing flags exactly, and rewards within
+1 % (APEX's imitation terms are exp(−‖e‖²/σ) with σ down to 0.01: a 1e-5 state difference moves
+them by ~1e-3 of their value).
+"""
+
+import numpy as np
+import pytest
+
+pytest.importorskip("mujoco_warp")
+
+from mushroom_loco.environments import BatchedLocoEnv, LocoEnv  # noqa: E402
+from mushroom_loco.environments.core.warp_physics import WarpBackendError  # noqa: E402
+from mushroom_loco.environments.mdp.perturbations import VelocityPush  # noqa: E402
+
+pytestmark = pytest.mark.warp
+A1 = "UnitreeA1.straight.torque"
+OBS_TOLERANCE = 1e-4
+REWARD_RTOL = 1e-2
+
+
+def pair(name, n, **options):
+    c = BatchedLocoEnv(name, n, seed=3, n_threads=1, **options)
+    w = BatchedLocoEnv(name, n, seed=3, n_threads=1, backend="warp", device="cpu", **options)
+    return c, w
+
+
+CONTACT_TERMS = ("reward_feet_air_time", "reward_feet_slip")  # a foot's contact flips between engines
+
+
+def compare_steps(c, w, n_steps, scale=0.2, seed=0, total_reward=True):
+    """Step both with the same random actions; observations, flags and reward terms agree (the
+    total too where no contact-dependent term is in it); returns the largest observation gap."""
+    obs_c, info_c = c.reset()
+    obs_w, info_w = w.reset()
+    np.testing.assert_array_equal(obs_c, obs_w)  # resets are the host's: identical
+    rng = np.random.default_rng(seed)
+    worst = 0.0
+    for _ in range(n_steps):
+        actions = rng.uniform(-scale, scale, (c.n_worlds, c.info.action_space.shape[0]))
+        oc, rc, ac, ic = c.step(actions)
+        ow, rw, aw, iw = w.step(actions)
+        worst = max(worst, float(np.abs(oc - ow).max()))
+        np.testing.assert_allclose(ow, oc, atol=OBS_TOLERANCE, rtol=0)
+        if total_reward:
+            np.testing.assert_allclose(rw, rc, atol=1e-4, rtol=REWARD_RTOL)
+        np.testing.assert_array_equal(aw, ac)
+        for key in ic:
+            if key.startswith("obs_"):
+                np.testing.assert_allclose(iw[key], ic[key], atol=OBS_TOLERANCE, rtol=0)
+            elif (
+                key.startswith("reward_") and not key.startswith("reward_group") and key not in CONTACT_TERMS
+            ):
+                np.testing.assert_allclose(iw[key], ic[key], atol=1e-4, rtol=REWARD_RTOL, err_msg=key)
+    return worst
+
+
+@pytest.mark.parametrize("name", [A1, "UnitreeA1.straight.position"])
+def test_a1_on_warp_follows_c_mujoco_over_the_first_steps(name):
+    c, w = pair(name, 3)
+    assert compare_steps(c, w, 6) < OBS_TOLERANCE
+    assert w.core.backend == "warp" and c.core.backend == "mujoco"
+
+
+def test_go2_with_the_action_prior_and_pushes_on_warp():
+    """The actuator form of the PD law with a decayed prior weight (written into the model between
+    steps) and pushes (hooks editing qvel) reach the Warp worlds as the C ones."""
+    options = dict(pd_law="actuator", randomization=None, pushes=VelocityPush(interval=0.04))
+    c, w = pair("UnitreeGo2.trot", 2, **options)
+    for env in (c, w):
+        env.set_training_progress(action_prior_weight=0.5)
+    assert compare_steps(c, w, 5, scale=0.1, total_reward=False) < OBS_TOLERANCE
+
+
+def test_world_i_on_warp_equals_a_single_warp_world_and_masks_hold_worlds():
+    _, w = pair(A1, 3)
+    single = LocoEnv.make(A1, seed=3 + 1, backend="warp", device="cpu")
+    obs, _ = w.reset()
+    np.testing.assert_array_equal(single.reset(), obs[1])
+    actions = np.random.default_rng(1).uniform(-0.2, 0.2, (4, 3, 12))
+    for a in actions:
+        o, *_ = w.step(a)
+        s, *_ = single.step(a[1])
+        np.testing.assert_allclose(s, o[1], atol=1e-6, rtol=0)  # one engine: float32 rounding only
+    before = w.qpos.copy()
+    mask = np.array([True, False, True])
+    w.step(np.zeros((3, 12)), mask=mask)
+    np.testing.assert_array_equal(w.qpos[1], before[1])  # the masked-out world did not move
+    assert not np.array_equal(w.qpos[0], before[0])
+    again, _ = w.reset(mask=np.array([False, True, False]))
+    np.testing.assert_array_equal(w.qpos[0], w.core.datas[0].qpos)
+
+
+def test_a_pickled_warp_env_continues_exactly():
+    """Exact resume on the warp path: the snapshot is the host mirrors (with the warm start); the
+    Warp data is rebuilt from them on load and steps on bit for bit like the original."""
+    import pickle
+
+    _, w = pair(A1, 3)
+    w.reset()
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        w.step(rng.uniform(-0.2, 0.2, (3, 12)))
+    copy = pickle.loads(pickle.dumps(w))
+    assert copy.core.backend == "warp"
+    for actions in rng.uniform(-0.2, 0.2, (4, 3, 12)):
+        np.testing.assert_array_equal(copy.step(actions)[0], w.step(actions)[0])
+
+
+def test_options_the_warp_backend_does_not_run_yet_are_refused():
+    with pytest.raises(WarpBackendError, match="randomization"):
+        BatchedLocoEnv("UnitreeGo2.trot", 2, backend="warp", device="cpu")  # APEX's DR by default
+    with pytest.raises(WarpBackendError, match="pd_law='actuator'"):
+        BatchedLocoEnv("UnitreeGo2.trot", 2, backend="warp", device="cpu", randomization=None)
+    with pytest.raises(ValueError, match="unknown physics backend"):
+        BatchedLocoEnv(A1, 2, backend="jax")
+    with pytest.raises(WarpBackendError, match="no Warp device"):
+        BatchedLocoEnv(A1, 2, backend="warp", device="tpu")
+
+
+def test_an_apex_run_trains_and_evaluates_on_the_warp_backend(tmp_path):
+    """The experiment option reaches both envs; its config records it (C MuJoCo runs record
+    nothing new, so their older folders still resume)."""
+    import json
+
+    from mushroom_loco.experiments.apex import experiment
+
+    common = dict(
+        env_name="UnitreeGo2.trot",
+        n_epochs=1,
+        n_iterations_per_epoch=1,
+        n_envs=4,
+        n_steps_per_env=8,
+        n_eval_envs=2,
+        n_eval_steps=10,
+        pd_law="actuator",
+        randomization=False,
+        ppo_actor_hidden="16",
+        ppo_critic_hidden="16",
+    )
+    row = experiment(**common, backend="warp", device="cpu", results_dir=str(tmp_path / "warp"))
+    assert np.isfinite(row["vel_rms"]) and row["env_steps"] == 32
+    config = json.loads((tmp_path / "warp" / "0" / "config.json").read_text())
+    assert config["backend"] == "warp" and config["device"] == "cpu"
+    experiment(**common, results_dir=str(tmp_path / "c"))
+    assert "backend" not in json.loads((tmp_path / "c" / "0" / "config.json").read_text())
+    with pytest.raises(ValueError, match="pass backend='warp'"):
+        experiment(**common, device="cuda", results_dir=str(tmp_path / "bad"))
