@@ -98,6 +98,26 @@ def test_world_i_on_warp_equals_a_single_warp_world_and_masks_hold_worlds():
     np.testing.assert_array_equal(w.qpos[0], w.core.datas[0].qpos)
 
 
+def test_per_world_randomized_models_reach_the_warp_worlds():
+    """APEX's domain randomization (masses, CoM, friction, gains per world, redrawn at reset) on
+    both engines from the same draws: the same first steps; and a heavier base sinks faster."""
+    c, w = pair("UnitreeGo2.trot", 3, pd_law="actuator", pushes=False)
+    assert c.core.models[0] is not c.core.models[1]  # per-world models
+    assert compare_steps(c, w, 4, scale=0.1, total_reward=False) < OBS_TOLERANCE
+    heavy, light = (
+        BatchedLocoEnv("UnitreeA1.straight.torque", 1, seed=0, n_threads=1, backend="warp", device="cpu")
+        for _ in range(2)
+    )
+    for env, factor in ((heavy, 3.0), (light, 1.0)):
+        env.reset()
+        env.core.own_models()
+        env.core.models[0].body_mass[env.core.model.body("trunk").id] *= factor
+    for _ in range(15):
+        heavy.step(np.zeros((1, 12)))
+        light.step(np.zeros((1, 12)))
+    assert heavy.qpos[0, 2] < light.qpos[0, 2] - 1e-3  # zero torque: the heavier trunk is lower
+
+
 def test_a_pickled_warp_env_continues_exactly():
     """Exact resume on the warp path: the snapshot is the host mirrors (with the warm start); the
     Warp data is rebuilt from them on load and steps on bit for bit like the original."""
@@ -115,10 +135,8 @@ def test_a_pickled_warp_env_continues_exactly():
 
 
 def test_options_the_warp_backend_does_not_run_yet_are_refused():
-    with pytest.raises(WarpBackendError, match="randomization"):
-        BatchedLocoEnv("UnitreeGo2.trot", 2, backend="warp", device="cpu")  # APEX's DR by default
     with pytest.raises(WarpBackendError, match="pd_law='actuator'"):
-        BatchedLocoEnv("UnitreeGo2.trot", 2, backend="warp", device="cpu", randomization=None)
+        BatchedLocoEnv("UnitreeGo2.trot", 2, backend="warp", device="cpu")  # the Python substep law
     with pytest.raises(ValueError, match="unknown physics backend"):
         BatchedLocoEnv(A1, 2, backend="jax")
     with pytest.raises(WarpBackendError, match="no Warp device"):

@@ -11,8 +11,10 @@ step's mask are restored from their mirrors after the batched step, so they do n
 from ``mj_forward`` of the new state, where C MuJoCo's ``mj_step`` leaves those of the last
 substep's start: a contact that begins or ends within that substep can differ (foot-contact terms).
 
-Not on this backend yet (a clear error names each): per-substep control laws in Python (use the
-actuator form, e.g. ``pd_law="actuator"``), per-world models (domain randomization).
+Per-world models (domain randomization) reach the device through Warp's batched model fields
+(``BATCHED_MODEL_FIELDS``), copied from the worlds' host models where they changed. Not on this
+backend yet (a clear error says so): per-substep control laws in Python (use the actuator form,
+e.g. ``pd_law="actuator"``).
 """
 
 from __future__ import annotations
@@ -27,8 +29,16 @@ if TYPE_CHECKING:
 
 # the state a world carries between control steps, mirrored both ways
 _STATE_FIELDS = ("qpos", "qvel", "act", "qacc_warmstart")
-# model fields control modes rewrite between steps (the actuator PD law's prior weight)
-_LIVE_MODEL_FIELDS = ("actuator_gainprm", "actuator_biasprm")
+# per-world model fields (Warp's batched model arrays): what the randomizer draws per world
+# (ModelRandomizer) and what control modes rewrite between steps (the actuator PD law's prior weight)
+BATCHED_MODEL_FIELDS = (
+    "body_mass",
+    "body_inertia",
+    "body_ipos",
+    "geom_friction",
+    "actuator_gainprm",
+    "actuator_biasprm",
+)
 # contacts and constraint rows reserved per world (the A1, Go2 and G1 need < 40 contacts each)
 CONTACTS_PER_WORLD = 64
 CONSTRAINTS_PER_WORLD = 256
@@ -70,7 +80,7 @@ class WarpPhysics:
             raise WarpBackendError(f"no Warp device {name!r}: {error}") from error
         n = self.n_worlds
         with wp.ScopedDevice(self.device):
-            self.model = mjw.put_model(model)
+            self.model = mjw.put_model(model, batch_sizes={name: n for name in BATCHED_MODEL_FIELDS})
             self.data = mjw.put_data(
                 model,
                 datas[0],
@@ -78,7 +88,7 @@ class WarpPhysics:
                 nconmax=CONTACTS_PER_WORLD * n,
                 njmax=CONSTRAINTS_PER_WORLD * n,
             )
-        self._written = {name: getattr(model, name).copy() for name in _LIVE_MODEL_FIELDS}
+        self._written = {name: np.stack([getattr(model, name)] * n) for name in BATCHED_MODEL_FIELDS}
         self.load(datas, np.arange(n))
 
     @property
@@ -97,11 +107,16 @@ class WarpPhysics:
             self._assign(name, rows)
 
     def step(
-        self, datas: Sequence[mujoco.MjData], ctrl: np.ndarray, n_substeps: int, active: np.ndarray | None
+        self,
+        models: Sequence[mujoco.MjModel],
+        datas: Sequence[mujoco.MjData],
+        ctrl: np.ndarray,
+        n_substeps: int,
+        active: np.ndarray | None,
     ) -> None:
-        """``n_substeps`` physics steps of every world under ``ctrl`` (N, nu) and the mirrors'
-        ``xfrc_applied``; worlds outside ``active`` are put back as they were."""
-        self._sync_model()
+        """``n_substeps`` physics steps of every world under ``ctrl`` (N, nu), the mirrors'
+        ``xfrc_applied`` and the worlds' models; worlds outside ``active`` are put back as they were."""
+        self._sync_models(models)
         self._assign("ctrl", np.asarray(ctrl, dtype=float))
         self._assign("xfrc_applied", np.stack([data.xfrc_applied for data in datas]))
         with self._wp.ScopedDevice(self.device):
@@ -118,19 +133,27 @@ class WarpPhysics:
                 else:
                     getattr(data, name)[:] = rows[i]
             data.ctrl[:] = ctrl[i]
-            mujoco.mj_forward(self.host_model, data)  # contacts and kinematics of the new state
+            mujoco.mj_forward(models[i], data)  # contacts and kinematics of the new state
             # as mj_step leaves it: the force of the last substep, not one of the new state
             data.actuator_force[:] = forces[i]
         if active is not None and not active.all():
             self.load(datas, np.flatnonzero(~active))  # the masked-out worlds did not step
 
-    def _sync_model(self) -> None:
-        """The host model's live fields (rewritten by the control mode) onto the device model."""
+    def _sync_models(self, models: Sequence[mujoco.MjModel]) -> None:
+        """The worlds' host model fields that changed (a randomizer's draw, a control mode's rewrite)
+        onto the device's batched fields; one shared model counts for every world."""
+        shared = models[0] is models[-1]
         for name, written in self._written.items():
-            now = getattr(self.host_model, name)
+            now = (
+                np.broadcast_to(getattr(models[0], name), written.shape)
+                if shared
+                else np.stack([getattr(m, name) for m in models])
+            )
             if not np.array_equal(now, written):
                 target = getattr(self.model, name)
-                target.assign(self._wp.array(now[None].copy(), dtype=target.dtype, device=self.device))
+                target.assign(
+                    self._wp.array(np.ascontiguousarray(now), dtype=target.dtype, device=self.device)
+                )
                 written[...] = now
 
     def _assign(self, name: str, values: np.ndarray) -> None:

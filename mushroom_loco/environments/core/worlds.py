@@ -59,9 +59,6 @@ def _model_changes(base: mujoco.MjModel, model: mujoco.MjModel) -> dict[str, np.
 
 
 BACKENDS = ("mujoco", "warp")
-NO_WARP_MODELS = (
-    "per-world models (domain randomization) do not run on the warp backend yet; pass randomization=None"
-)
 IN_USE = "these WorldPieces already run an env; build fresh ones for each env (pieces_of)"
 
 
@@ -307,10 +304,6 @@ class LocoWorlds:
                 f"the {type(self.control).__name__} law runs in Python at every substep; on the warp "
                 "backend use its actuator form (pd_law='actuator', or the 'pd_actuator' control mode)"
             )
-        if any(model is not self.model for model in self.models):
-            raise WarpBackendError(
-                "per-world models (domain randomization) do not run on the warp backend yet"
-            )
         return WarpPhysics(self.model, self.datas, self.device)
 
     def _restore_clocks(self) -> None:
@@ -528,8 +521,6 @@ class LocoWorlds:
 
     def own_models(self) -> None:
         """Give every world its own copy of the model (per-world masses, friction, gains)."""
-        if self.backend == "warp":
-            raise WarpBackendError(NO_WARP_MODELS)
         if self.models[0] is self.model:
             self.models = [copy.copy(self.model) for _ in range(self.n_worlds)]
 
@@ -574,7 +565,7 @@ class LocoWorlds:
 
     def _run_physics(self, active: np.ndarray | None) -> None:
         if self._warp is not None:
-            self._warp.step(self.datas, self._ctrl, self.n_substeps, active)
+            self._warp.step(self.models, self.datas, self._ctrl, self.n_substeps, active)
             for i in range(self.n_worlds) if active is None else np.flatnonzero(active):
                 self.qpos[i], self.qvel[i] = self.datas[i].qpos, self.datas[i].qvel
             return
