@@ -10,6 +10,8 @@ label that is only recorded), so runs land in
 from __future__ import annotations
 
 import argparse
+import importlib
+import inspect
 import shlex
 import sys
 from collections.abc import Sequence
@@ -90,6 +92,17 @@ def select(configs: list[dict], only: dict[str, str] | None) -> list[dict]:
     return chosen
 
 
+def physics_of(study: Study, backend: str, device: str) -> dict:
+    """The experiment options of a physics backend ({} for the C MuJoCo default); a study whose
+    experiment has no ``backend`` option refuses another one."""
+    if backend == "mujoco" and not device:
+        return {}
+    experiment = importlib.import_module(study.module).experiment
+    if "backend" not in inspect.signature(experiment).parameters:
+        raise ValueError(f"the {study.name} experiment ({study.module}) runs on C MuJoCo only; no --backend")
+    return {"backend": backend, "device": device}
+
+
 def build_launcher(
     study: Study,
     grid_name: str,
@@ -100,12 +113,15 @@ def build_launcher(
     use_timestamp: bool = True,
     only: dict[str, str] | None = None,
     python: str = sys.executable,
+    backend: str = "mujoco",
+    device: str = "",
 ) -> Launcher:
     """A Launcher with every configuration of ``grid_name`` (or ``all``) on the full or quick schedule.
 
     Without a timestamp the experiment folder is reused, so a second launch resumes (unfinished
     runs continue from their checkpoints, finished ones return at once). ``python``: the interpreter
-    the SLURM scripts call (default: this one).
+    the SLURM scripts call (default: this one). ``backend``/``device``: the physics backend of every
+    run (the study's experiment must take them); a warp run off the CPU asks SLURM for a GPU.
     """
     schedule = study.quick if quick else study.full
     experiments = [
@@ -114,6 +130,9 @@ def build_launcher(
         for config in study.grid(name)
     ]
     experiments = select(experiments, only)
+    physics = physics_of(study, backend, device)
+    for experiment in experiments:
+        experiment.update(physics)
     cores = study.n_cores * (n_exps_in_parallel if study.cores_per_experiment else 1)
     launcher = StudyLauncher(
         python=python,
@@ -124,6 +143,7 @@ def build_launcher(
         memory_per_core=study.memory_per_core,
         days=study.days,
         hours=study.hours,
+        gres="gpu:1" if physics.get("backend") == "warp" and device != "cpu" else None,
         base_dir=base_dir,
         n_exps_in_parallel=n_exps_in_parallel,
         use_timestamp=use_timestamp,
@@ -171,6 +191,8 @@ def parser(study: Study, description: str) -> argparse.ArgumentParser:
         default=sys.executable,
         help="interpreter the SLURM scripts call (default: the one running this launcher)",
     )
+    parser.add_argument("--backend", default="mujoco", help="physics: mujoco or warp (MuJoCo Warp)")
+    parser.add_argument("--device", default="", help="the warp backend's device (cuda, cpu; empty: CUDA)")
     parser.add_argument(
         "--only",
         action="append",
@@ -197,5 +219,7 @@ def main(study: Study, description: str, argv: Sequence[str] | None = None) -> N
         use_timestamp=not args.no_timestamp,
         only=only,
         python=args.python,
+        backend=args.backend,
+        device=args.device,
     )
     launcher.run(local=args.local, test=args.test)

@@ -269,3 +269,23 @@ def test_two_configurations_sharing_a_folder_are_refused_and_bad_options_exit(tm
     with pytest.raises(SystemExit):
         module.main(["--only", "gait", "--test", "--base-dir", str(tmp_path)])
     assert "--only expects key=value" in capsys.readouterr().err
+
+
+def test_a_warp_grid_asks_slurm_for_a_gpu_and_passes_the_backend(tmp_path, capsys):
+    launcher = load_launcher().build_launcher(
+        "multi_gait", quick=True, base_dir=str(tmp_path), use_timestamp=False, backend="warp", device="cuda"
+    )
+    launcher.run(local=False, test=True)
+    text = "\n".join(p.read_text() for p in (tmp_path / "apex_go2_multi_gait" / "slurm_files").glob("*.sh"))
+    assert "--gres=gpu:1" in text and "--backend warp" in text and "--device cuda" in text
+    plain = load_launcher().build_launcher("multi_gait", quick=True, base_dir=str(tmp_path / "c"))
+    plain.run(local=False, test=True)
+    text = "\n".join(p.read_text() for p in (tmp_path / "c").rglob("slurm_*.sh"))
+    assert "gres" not in text and "--backend" not in text
+    spec = importlib.util.spec_from_file_location(
+        "a1_irl_launcher", ROOT / "launchers" / "a1_irl" / "launcher.py"
+    )
+    a1 = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(a1)
+    with pytest.raises(ValueError, match="C MuJoCo only"):
+        a1.build_launcher("control", quick=True, base_dir=str(tmp_path / "a1"), backend="warp")
