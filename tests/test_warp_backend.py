@@ -79,6 +79,17 @@ def test_go2_with_the_action_prior_and_pushes_on_warp():
     assert compare_steps(c, w, 5, scale=0.1, total_reward=False) < OBS_TOLERANCE
 
 
+def test_g1_with_wrist_forces_on_warp():
+    """Wrist forces (``xfrc_applied``, written by the hook) reach the Warp worlds; from the default
+    pose (from the reference clip's kinematic frames the first impact differs by ~2e-2 between the
+    engines: an unphysical start both resolve differently, docs/results/warp_spike/)."""
+    c, w = pair("UnitreeG1.walk", 2, reference_state_init=False, forces="down30", force_curriculum=None)
+    assert compare_steps(c, w, 3, scale=0.05, total_reward=False) < OBS_TOLERANCE
+    forces = np.stack([d.xfrc_applied for d in w.core.datas])
+    assert np.abs(forces).max() > 0  # the forces are on, the same in both
+    np.testing.assert_array_equal(forces, np.stack([d.xfrc_applied for d in c.core.datas]))
+
+
 def test_world_i_on_warp_equals_a_single_warp_world_and_masks_hold_worlds():
     _, w = pair(A1, 3)
     single = LocoEnv.make(A1, seed=3 + 1, backend="warp", device="cpu")
