@@ -7,7 +7,8 @@ snapshots read, refreshed after every control step (qpos, qvel, act, time, the w
 resume work unchanged; what this slice does not do yet is keep the data on the device (the
 per-step host round trip is the price, measured in docs/results/warp_spike/). Worlds outside a
 step's mask are restored from their mirrors after the batched step, so they do not advance.
-``actuator_force`` is Warp's (the last substep's, as ``mj_step`` leaves it in C); contacts come
+``actuator_force`` is Warp's (the last substep's, as ``mj_step`` leaves it in C), ``time`` is
+Warp's float32 clock; contacts come
 from ``mj_forward`` of the new state, where C MuJoCo's ``mj_step`` leaves those of the last
 substep's start: a contact that begins or ends within that substep can differ (foot-contact terms).
 
@@ -39,7 +40,7 @@ BATCHED_MODEL_FIELDS = (
     "actuator_gainprm",
     "actuator_biasprm",
 )
-# contacts and constraint rows reserved per world (the A1, Go2 and G1 need < 40 contacts each)
+# contacts and constraint rows reserved per world (standing or walking, our robots have 4-8 contacts)
 CONTACTS_PER_WORLD = 64
 CONSTRAINTS_PER_WORLD = 256
 
@@ -71,7 +72,6 @@ class WarpPhysics:
     def __init__(self, model: mujoco.MjModel, datas: Sequence[mujoco.MjData], device: str | None = None):
         wp, mjw = _import_warp()
         self._wp, self._mjw = wp, mjw
-        self.host_model = model
         self.n_worlds = len(datas)
         name = device or ("cuda" if wp.is_cuda_available() else "cpu")
         try:
