@@ -6,8 +6,8 @@ Go2 trot (APEX's 24 steps per rollout) and G1 walk (MAP's 32), at the world coun
 
 The warp backend runs on CUDA when there is a GPU, else on Warp's CPU device. This first slice of
 it mirrors every world to the host each control step (``environments.core.warp_physics``), so the
-figures measure that path; the Go2 runs with the actuator form of the PD law and without domain
-randomization on both backends, so that they compare the same task.
+figures measure that path. Both backends run the same tasks: the Go2 with APEX's PD law + prior at
+every substep, domain randomization and pushes; the G1 with its actuator PD law.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
 from mushroom_loco.environments import BatchedLocoEnv
 
 TASKS = {
-    "go2_trot": ("UnitreeGo2.trot", 24, dict(pd_law="actuator", randomization=None), ("task", "imitation")),
+    "go2_trot": ("UnitreeGo2.trot", 24, {}, ("task", "imitation")),  # APEX's task: PD law, DR, pushes
     "g1_walk": ("UnitreeG1.walk", 32, {}, None),
 }
 

@@ -69,10 +69,12 @@ def test_a1_on_warp_follows_c_mujoco_over_the_first_steps(name):
     assert w.core.backend == "warp" and c.core.backend == "mujoco"
 
 
-def test_go2_with_the_action_prior_and_pushes_on_warp():
-    """The actuator form of the PD law with a decayed prior weight (written into the model between
-    steps) and pushes (hooks editing qvel) reach the Warp worlds as the C ones."""
-    options = dict(pd_law="actuator", randomization=None, pushes=VelocityPush(interval=0.04))
+@pytest.mark.parametrize("pd_law", ["python", "actuator"])
+def test_go2_with_the_action_prior_and_pushes_on_warp(pd_law):
+    """APEX's PD law with a decayed prior weight — on the device before every substep ("python": the
+    explicit law, ``pd_torques``) or as actuators whose bias the prior rewrites between steps — and
+    pushes (hooks editing qvel) reach the Warp worlds as the C ones."""
+    options = dict(pd_law=pd_law, randomization=None, pushes=VelocityPush(interval=0.04))
     c, w = pair("UnitreeGo2.trot", 2, **options)
     for env in (c, w):
         env.set_training_progress(action_prior_weight=0.5)
@@ -146,8 +148,23 @@ def test_a_pickled_warp_env_continues_exactly():
 
 
 def test_options_the_warp_backend_does_not_run_yet_are_refused():
-    with pytest.raises(WarpBackendError, match="pd_law='actuator'"):
-        BatchedLocoEnv("UnitreeGo2.trot", 2, backend="warp", device="cpu")  # the Python substep law
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_env_core import TimeTorque  # a per-substep law of simulation time: not linear
+
+    from mushroom_loco.environments import WorldPieces
+    from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
+    from mushroom_loco.environments.tasks.unitree_a1 import THESIS_FALL_LIMITS
+    from mushroom_loco.robots import get_robot
+
+    robot = get_robot("a1")
+    pieces = WorldPieces(
+        robot=robot, control=TimeTorque(robot), goal=DirectionSpeedGoal(), fall_limits=THESIS_FALL_LIMITS
+    )
+    with pytest.raises(WarpBackendError, match="not the linear PD law"):
+        LocoEnv(pieces, backend="warp", device="cpu")
     with pytest.raises(ValueError, match="unknown physics backend"):
         BatchedLocoEnv(A1, 2, backend="jax")
     with pytest.raises(WarpBackendError, match="no Warp device"):

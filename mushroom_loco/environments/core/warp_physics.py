@@ -13,9 +13,10 @@ from ``mj_forward`` of the new state, where C MuJoCo's ``mj_step`` leaves those 
 substep's start: a contact that begins or ends within that substep can differ (foot-contact terms).
 
 Per-world models (domain randomization) reach the device through Warp's batched model fields
-(``BATCHED_MODEL_FIELDS``), copied from the worlds' host models where they changed. Not on this
-backend yet (a clear error says so): per-substep control laws in Python (use the actuator form,
-e.g. ``pd_law="actuator"``).
+(``BATCHED_MODEL_FIELDS``), copied from the worlds' host models where they changed. A per-substep
+control law runs on the device when it is linear (``PDControl.linear_law``: APEX's PD law with the
+action prior, τ = clip(A − B·q − C·q̇) before every substep, ``pd_torques``); other per-substep laws
+are refused with a clear error.
 """
 
 from __future__ import annotations
@@ -43,6 +44,29 @@ BATCHED_MODEL_FIELDS = (
 # contacts and constraint rows reserved per world (standing or walking, our robots have 4-8 contacts)
 CONTACTS_PER_WORLD = 64
 CONSTRAINTS_PER_WORLD = 256
+
+
+def _pd_kernel(wp):
+    """The kernel of the linear per-substep law, built on first use (Warp compiles it then)."""
+
+    @wp.kernel
+    def pd_torques(
+        qpos: wp.array2d(dtype=wp.float32),
+        qvel: wp.array2d(dtype=wp.float32),
+        qpos_ids: wp.array(dtype=wp.int32),
+        qvel_ids: wp.array(dtype=wp.int32),
+        a: wp.array2d(dtype=wp.float32),
+        b: wp.array2d(dtype=wp.float32),
+        c: wp.array2d(dtype=wp.float32),
+        limit: wp.array(dtype=wp.float32),
+        ctrl: wp.array2d(dtype=wp.float32),
+    ):
+        world, joint = wp.tid()
+        tau = a[world, joint] - b[world, joint] * qpos[world, qpos_ids[joint]]
+        tau = tau - c[world, joint] * qvel[world, qvel_ids[joint]]
+        ctrl[world, joint] = wp.clamp(tau, -limit[joint], limit[joint])
+
+    return pd_torques
 
 
 class WarpBackendError(ValueError):
@@ -89,6 +113,7 @@ class WarpPhysics:
                 njmax=CONSTRAINTS_PER_WORLD * n,
             )
         self._written = {name: np.stack([getattr(model, name)] * n) for name in BATCHED_MODEL_FIELDS}
+        self._kernel = None
         self.load(datas, np.arange(n))
 
     @property
@@ -113,15 +138,39 @@ class WarpPhysics:
         ctrl: np.ndarray,
         n_substeps: int,
         active: np.ndarray | None,
+        law: tuple | None = None,
+        joints: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
-        """``n_substeps`` physics steps of every world under ``ctrl`` (N, nu), the mirrors'
-        ``xfrc_applied`` and the worlds' models; worlds outside ``active`` are put back as they were."""
+        """``n_substeps`` physics steps of every world under ``ctrl`` (N, nu) — or, with ``law``
+        (A, B, C, limits of ``PDControl.linear_law``) and the qpos/qvel indices of the joints
+        ``joints``, under τ = clip(A − B·q − C·q̇) recomputed before every substep — with the
+        mirrors' ``xfrc_applied`` and the worlds' models; worlds outside ``active`` are put back."""
+        wp = self._wp
         self._sync_models(models)
-        self._assign("ctrl", np.asarray(ctrl, dtype=float))
+        if law is None:
+            self._assign("ctrl", np.asarray(ctrl, dtype=float))
+        else:
+            a, b, c, limit = (
+                wp.array(np.ascontiguousarray(x), dtype=wp.float32, device=self.device) for x in law
+            )
+            ids = [
+                wp.array(np.asarray(j, dtype=np.int32), dtype=wp.int32, device=self.device) for j in joints
+            ]
+            kernel = self._kernel or _pd_kernel(wp)
+            self._kernel = kernel
         self._assign("xfrc_applied", np.stack([data.xfrc_applied for data in datas]))
-        with self._wp.ScopedDevice(self.device):
+        with wp.ScopedDevice(self.device):
             for _ in range(n_substeps):
+                if law is not None:
+                    wp.launch(
+                        kernel,
+                        dim=(self.n_worlds, a.shape[1]),
+                        inputs=[self.data.qpos, self.data.qvel, *ids, a, b, c, limit],
+                        outputs=[self.data.ctrl],
+                    )
                 self._mjw.step(self.model, self.data)
+        if law is not None:
+            ctrl = self.data.ctrl.numpy()  # the last substep's torques, as the C path leaves ctrl
         stepped = np.arange(self.n_worlds) if active is None else np.flatnonzero(active)
         state = {name: getattr(self.data, name).numpy() for name in (*_STATE_FIELDS, "time")}
         forces = self.data.actuator_force.numpy()

@@ -299,10 +299,10 @@ class LocoWorlds:
         self._warp = self._warp_physics() if self.backend == "warp" else None
 
     def _warp_physics(self) -> WarpPhysics:
-        if self.control.per_substep:
+        if self.control.per_substep and not hasattr(self.control, "linear_law"):
             raise WarpBackendError(
-                f"the {type(self.control).__name__} law runs in Python at every substep; on the warp "
-                "backend use its actuator form (pd_law='actuator', or the 'pd_actuator' control mode)"
+                f"the {type(self.control).__name__} law runs in Python at every substep and is not the "
+                "linear PD law the warp backend runs on the device; use an actuator control mode"
             )
         return WarpPhysics(self.model, self.datas, self.device)
 
@@ -565,7 +565,12 @@ class LocoWorlds:
 
     def _run_physics(self, active: np.ndarray | None) -> None:
         if self._warp is not None:
-            self._warp.step(self.models, self.datas, self._ctrl, self.n_substeps, active)
+            law = self.control.linear_law() if self.control.per_substep else None
+            joints = (
+                np.arange(self.model.nq)[self._idx.joint_pos],
+                np.arange(self.model.nv)[self._idx.joint_vel],
+            )
+            self._warp.step(self.models, self.datas, self._ctrl, self.n_substeps, active, law, joints)
             for i in range(self.n_worlds) if active is None else np.flatnonzero(active):
                 self.qpos[i], self.qvel[i] = self.datas[i].qpos, self.datas[i].qvel
             return

@@ -217,6 +217,11 @@ class PDControl(ControlMode):
         tau = self._a[ids] - self._b[ids] * joint_pos - self._c[ids] * joint_vel
         return np.clip(tau, -self.torque_limits, self.torque_limits)
 
+    def linear_law(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(A, B, C, torque limits) of the law τ = clip(A − B·q − C·q̇) of every world for the coming
+        control step, for engines that run the substeps themselves (the warp backend)."""
+        return self._a, self._b, self._c, np.broadcast_to(self.torque_limits, self._a.shape[1:])
+
 
 CONTROL_MODES: Registry[Callable[[RobotSpec], ControlMode]] = Registry("control mode")
 CONTROL_MODES.register("torque", TorqueControl)
