@@ -199,3 +199,27 @@ def test_an_apex_run_trains_and_evaluates_on_the_warp_backend(tmp_path):
     assert "backend" not in json.loads((tmp_path / "c" / "0" / "config.json").read_text())
     with pytest.raises(ValueError, match="pass backend='warp'"):
         experiment(**common, device="cuda", results_dir=str(tmp_path / "bad"))
+
+
+def test_ppo_iterations_on_warp_collect_rewards_in_the_band_of_c_mujoco():
+    """The training loop (``OnPolicyRunner`` + ``BatchedPPO``, APEX's two critics) on the warp path:
+    six iterations from the same seeds give per-group mean rewards within 20 % of C MuJoCo's
+    (measured: 6 % task, 1.5 % imitation). Not a learning test: the Go2 needs ~1e5 samples to show
+    learning, ~5 min on Warp's CPU device here."""
+    import torch
+
+    from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
+    from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
+
+    means = {}
+    for backend in ("mujoco", "warp"):
+        torch.manual_seed(0)
+        extra = {"backend": "warp", "device": "cpu"} if backend == "warp" else {}
+        env = BatchedLocoEnv("UnitreeGo2.trot", 8, seed=0, n_threads=1, **extra)
+        config = PPOConfig(reward_group_weights=(0.5, 0.5), actor_hidden=(32,), critic_hidden=(32,))
+        agent = BatchedPPO(env.info, config, critic_obs_dim=env.observations["critic"].dim, seed=0)
+        logs = OnPolicyRunner(env, agent, 24, reward_groups=("task", "imitation")).learn(6)
+        means[backend] = np.array([[log["mean_reward_task"], log["mean_reward_imitation"]] for log in logs])
+    c, w = means["mujoco"].mean(0), means["warp"].mean(0)
+    np.testing.assert_allclose(w, c, rtol=0.2)
+    np.testing.assert_allclose(means["warp"][0], means["mujoco"][0], rtol=0.05)  # first rollout: near equal
