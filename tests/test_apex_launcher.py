@@ -282,10 +282,16 @@ def test_a_warp_grid_asks_slurm_for_a_gpu_and_passes_the_backend(tmp_path, capsy
     plain.run(local=False, test=True)
     text = "\n".join(p.read_text() for p in (tmp_path / "c").rglob("slurm_*.sh"))
     assert "gres" not in text and "--backend" not in text
-    spec = importlib.util.spec_from_file_location(
-        "a1_irl_launcher", ROOT / "launchers" / "a1_irl" / "launcher.py"
-    )
-    a1 = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(a1)
+    import types
+
+    sys.path.insert(0, str(ROOT))
+    from launchers.common import Study, physics_of
+    from mushroom_loco.registry import Registry
+
+    fake = types.ModuleType("experiment_without_backend")
+    fake.experiment = lambda seed=0, results_dir="": None
+    sys.modules[fake.__name__] = fake
+    study = Study(name="fake", module=fake.__name__, grids=Registry("grid"), full={}, quick={})
+    assert physics_of(study, "mujoco", "") == {}
     with pytest.raises(ValueError, match="C MuJoCo only"):
-        a1.build_launcher("control", quick=True, base_dir=str(tmp_path / "a1"), backend="warp")
+        physics_of(study, "warp", "cuda")

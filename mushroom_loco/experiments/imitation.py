@@ -35,7 +35,7 @@ from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.experiments.common.demonstrations import demonstrations_for
 from mushroom_loco.experiments.common.options import HyperParameters
 from mushroom_loco.experiments.common.runner import check_counts, read_last_metrics, read_metrics
-from mushroom_loco.experiments.common.study import run_study
+from mushroom_loco.experiments.common.study import physics_options, run_study
 from mushroom_loco.experiments.common.trainers import ImitationTrainer
 from mushroom_loco.registry import Registry
 
@@ -107,6 +107,8 @@ def experiment(
     n_eval_episodes: int = 25,
     n_envs: int = 1,
     foot_forces: bool = False,
+    backend: str = "mujoco",
+    device: str = "",
     checkpoint_every: int = 10,
     best_metric: str = "R_stochastic",
     torch_threads: int = 1,
@@ -132,6 +134,8 @@ def experiment(
         n_envs: worlds; > 1 runs the vector core on a batched env;
         foot_forces: the thesis code's 49-D policy observation (37 + 12 foot contact forces, A1 only);
             the discriminator keeps seeing the 37-D part, as there;
+        backend: mujoco | warp, the physics of the envs (warp: MuJoCo Warp);
+        device: the warp backend's device (cuda, cpu; empty: CUDA if there is one);
         checkpoint_every: epochs between checkpoints (agent_epoch_<E>.msh and the resume point);
         best_metric: the metrics.csv column that picks agent_best.msh (R_stochastic: the thesis's
             choice, 5.1 "we only evaluate the stochastic policies"; R_deterministic is the
@@ -147,6 +151,7 @@ def experiment(
             launcher's ``key__`` folders) is a label, only recorded in config.json.
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
+    physics = physics_options(arguments)
     hyper, labels = HYPER_PARAMETERS.split(options)
     policy_config, disc_config = (HYPER_PARAMETERS.config(prefix, hyper) for prefix in ("policy_", "disc_"))
     algo = ALGORITHMS.get(algorithm)
@@ -175,6 +180,7 @@ def experiment(
         n_envs=n_envs,
         foot_forces=foot_forces,
         seed=seed,
+        physics=physics,
     )
     return run_study(arguments, record, BEST_METRICS, build, log=_log)
 
@@ -190,14 +196,15 @@ def build_trainer(
     n_envs: int,
     foot_forces: bool,
     seed: int,
+    physics: dict | None = None,
 ) -> ImitationTrainer:
     """A new run's trainer: its demonstrations (``demonstrations_for``: path, expert backend,
     samples, noise seeds), the env (one world for mushroom-rl's ``Core``, N batched for
-    ``VectorCore``), the agent on the demonstrations' observations, and the epoch's step counts
-    ``steps`` (per epoch, per fit, evaluation episodes)."""
+    ``VectorCore``; ``physics``: its backend options), the agent on the demonstrations'
+    observations, and the epoch's step counts ``steps`` (per epoch, per fit, evaluation episodes)."""
     dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
     env_options = {"foot_forces": True} if foot_forces else {}
-    env = _make_env(env_name, dataset, n_envs, seed, env_options)
+    env = _make_env(env_name, dataset, n_envs, seed, {**env_options, **(physics or {})})
     if not algo.state_only and dataset.action_mode != env.control.name:
         raise ValueError(
             f"{algo.__name__} imitates actions, but the demonstrations hold {dataset.action_mode!r} "
