@@ -18,6 +18,7 @@ import time
 
 import numpy as np
 import torch
+from train_throughput import env_steps_per_s  # benchmarks/ is the script's folder
 
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
@@ -30,16 +31,9 @@ TASKS = {
 
 
 def env_rate(env: BatchedLocoEnv, n_steps: int) -> float:
-    actions = np.zeros((env.n_worlds, env.info.action_space.shape[0]))
     env.reset()
-    env.step(actions)  # warm-up: first-call costs (kernel loads) are not throughput
-    start = time.perf_counter()
-    for _ in range(n_steps):
-        _, _, absorbing, info = env.step(actions)
-        done = absorbing | info["timeout"]
-        if done.any():
-            env.reset(done)
-    return n_steps * env.n_worlds / (time.perf_counter() - start)
+    env.step(np.zeros((env.n_worlds, env.info.action_space.shape[0])))  # warm-up: kernel loads
+    return env_steps_per_s(env, n_steps)
 
 
 def training_rate(env: BatchedLocoEnv, n_steps: int, groups, n_iterations: int) -> float:

@@ -39,7 +39,11 @@ def make_runner(n_envs: int, steps_per_env: int, threads: int) -> OnPolicyRunner
 
 
 def env_only_rate(runner: OnPolicyRunner, n_steps: int) -> float:
-    env = runner.env
+    return env_steps_per_s(runner.env, n_steps)
+
+
+def env_steps_per_s(env, n_steps: int) -> float:
+    """Steps/s of all worlds under zero actions, resetting the worlds whose episode ended."""
     actions = np.zeros((env.n_worlds, env.info.action_space.shape[0]))
     env.reset()
     start = time.perf_counter()

@@ -90,10 +90,18 @@ class WarpPhysics:
     Args:
         model (MjModel): the shared model of the worlds;
         datas (list[MjData]): the worlds' host mirrors (their state is loaded now);
-        device (str, None): "cuda", "cuda:1", "cpu"; None: CUDA when there is one, else the CPU.
+        device (str, None): "cuda", "cuda:1", "cpu"; None: CUDA when there is one, else the CPU;
+        joints (tuple, None): the qpos and qvel indices of the actuated joints (what a linear
+            per-substep law reads).
     """
 
-    def __init__(self, model: mujoco.MjModel, datas: Sequence[mujoco.MjData], device: str | None = None):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        datas: Sequence[mujoco.MjData],
+        device: str | None = None,
+        joints: tuple[np.ndarray, np.ndarray] | None = None,
+    ):
         wp, mjw = _import_warp()
         self._wp, self._mjw = wp, mjw
         self.n_worlds = len(datas)
@@ -114,6 +122,9 @@ class WarpPhysics:
             )
         self._written = {name: np.stack([getattr(model, name)] * n) for name in BATCHED_MODEL_FIELDS}
         self._kernel = None
+        self._joint_ids = [
+            wp.array(np.asarray(j, dtype=np.int32), dtype=wp.int32, device=self.device) for j in joints or ()
+        ]
         self.load(datas, np.arange(n))
 
     @property
@@ -139,11 +150,10 @@ class WarpPhysics:
         n_substeps: int,
         active: np.ndarray | None,
         law: tuple | None = None,
-        joints: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
         """``n_substeps`` physics steps of every world under ``ctrl`` (N, nu) — or, with ``law``
-        (A, B, C, limits of ``PDControl.linear_law``) and the qpos/qvel indices of the joints
-        ``joints``, under τ = clip(A − B·q − C·q̇) recomputed before every substep — with the
+        (A, B, C, limits of ``PDControl.linear_law``), under τ = clip(A − B·q − C·q̇) of the joints
+        given at construction, recomputed before every substep — with the
         mirrors' ``xfrc_applied`` and the worlds' models; worlds outside ``active`` are put back."""
         wp = self._wp
         self._sync_models(models)
@@ -153,9 +163,6 @@ class WarpPhysics:
             a, b, c, limit = (
                 wp.array(np.ascontiguousarray(x), dtype=wp.float32, device=self.device) for x in law
             )
-            ids = [
-                wp.array(np.asarray(j, dtype=np.int32), dtype=wp.int32, device=self.device) for j in joints
-            ]
             kernel = self._kernel or _pd_kernel(wp)
             self._kernel = kernel
         self._assign("xfrc_applied", np.stack([data.xfrc_applied for data in datas]))
@@ -165,7 +172,7 @@ class WarpPhysics:
                     wp.launch(
                         kernel,
                         dim=(self.n_worlds, a.shape[1]),
-                        inputs=[self.data.qpos, self.data.qvel, *ids, a, b, c, limit],
+                        inputs=[self.data.qpos, self.data.qvel, *self._joint_ids, a, b, c, limit],
                         outputs=[self.data.ctrl],
                     )
                 self._mjw.step(self.model, self.data)

@@ -304,7 +304,11 @@ class LocoWorlds:
                 f"the {type(self.control).__name__} law runs in Python at every substep and is not the "
                 "linear PD law the warp backend runs on the device; use an actuator control mode"
             )
-        return WarpPhysics(self.model, self.datas, self.device)
+        joints = (
+            np.arange(self.model.nq)[self._idx.joint_pos],
+            np.arange(self.model.nv)[self._idx.joint_vel],
+        )
+        return WarpPhysics(self.model, self.datas, self.device, joints)
 
     def _restore_clocks(self) -> None:
         """Snapshots of before 0.2 kept the clocks on the worlds only: put them on the pieces."""
@@ -566,11 +570,7 @@ class LocoWorlds:
     def _run_physics(self, active: np.ndarray | None) -> None:
         if self._warp is not None:
             law = self.control.linear_law() if self.control.per_substep else None
-            joints = (
-                np.arange(self.model.nq)[self._idx.joint_pos],
-                np.arange(self.model.nv)[self._idx.joint_vel],
-            )
-            self._warp.step(self.models, self.datas, self._ctrl, self.n_substeps, active, law, joints)
+            self._warp.step(self.models, self.datas, self._ctrl, self.n_substeps, active, law)
             for i in range(self.n_worlds) if active is None else np.flatnonzero(active):
                 self.qpos[i], self.qvel[i] = self.datas[i].qpos, self.datas[i].qvel
             return
