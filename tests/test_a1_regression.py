@@ -10,6 +10,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "regression"))
 from a1_cases import CASES, RECORD, run_batched, run_single  # noqa: E402
+from record_tolerance import assert_matches_record  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -53,4 +54,5 @@ def test_thesis_experiment_gives_the_recorded_curve(tmp_path):
     assert len(got) == len(expected) == 3
     for got_row, expected_row in zip(got, expected):
         assert got_row.keys() == expected_row.keys()
-        np.testing.assert_array_equal(list(got_row.values()), list(expected_row.values()))
+        # the physics is bit-exact (above); the networks' float32 rounding differs by machine
+        assert_matches_record(list(got_row.values()), list(expected_row.values()))
