@@ -51,6 +51,9 @@ setup(
         "imageio>=2.34",
         "imageio-ffmpeg>=0.5",
         "tensorboardX>=2.6",
+        # deployment: a policy as an ONNX file, run by onnxruntime without torch
+        "onnx>=1.16",
+        "onnxruntime>=1.18",
     ],
     extras_require={
         # Gymnasium adapters (mushroom_loco.adapters); Stable-Baselines3 only for its smoke test

@@ -31,7 +31,13 @@ LAYERS = (
     ("mushroom_loco.evaluation",),
     ("mushroom_loco.experiments.common",),
     ("mushroom_loco.experiments",),
-    ("mushroom_loco.plotting", "mushroom_loco.zoo", "mushroom_loco.viewer", "mushroom_loco.adapters"),
+    (
+        "mushroom_loco.plotting",
+        "mushroom_loco.zoo",
+        "mushroom_loco.deployment",
+        "mushroom_loco.viewer",
+        "mushroom_loco.adapters",
+    ),
     ("mushroom_loco.cli", "mushroom_loco.demo", "mushroom_loco.env_demo"),
 )
 PREFIXES = sorted(((p, rank) for rank, names in enumerate(LAYERS) for p in names), key=lambda x: -len(x[0]))

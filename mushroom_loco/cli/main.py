@@ -42,6 +42,9 @@ COMMANDS = {
     "import": Command(
         "mushroom_loco.cli.import_motion", "convert a motion file into a validated dataset (.npz)"
     ),
+    "export": Command(
+        "mushroom_loco.cli.export", "a trained policy as an ONNX file (--onnx), or a run into the model zoo (--zoo)"
+    ),
     "bench": Command("mushroom_loco.cli.bench", "run a benchmark script of the repository's benchmarks/"),
 }
 
