@@ -46,6 +46,7 @@ MOVED_MODULES: dict[str, str] = {
     "mushroom_loco.environments.unitree_go2": "mushroom_loco.environments.tasks.unitree_go2",
     "mushroom_loco.environments.vector": "mushroom_loco.environments.core.batched",
     "mushroom_loco.environments.view": "mushroom_loco.kinematics.view",
+    "mushroom_loco.expert_generation.backends.conventions": "mushroom_loco.kinematics.pybullet_conventions",
     "mushroom_loco.environments.wrist_forces": "mushroom_loco.environments.tasks.wrist_forces",
     "mushroom_loco.experiments.options": "mushroom_loco.experiments.common.options",
     "mushroom_loco.experiments.runner": "mushroom_loco.experiments.common.runner",

@@ -9,7 +9,7 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from mushroom_loco.expert_generation.backends.conventions import (
+from mushroom_loco.kinematics.pybullet_conventions import (
     PyBulletMapping,
     a1_urdf_joint_name,
     mujoco_to_pybullet,

@@ -45,6 +45,9 @@ COMMANDS = {
     "export": Command(
         "mushroom_loco.cli.export", "a trained policy as an ONNX file (--onnx), or a run into the model zoo (--zoo)"
     ),
+    "sim2sim": Command(
+        "mushroom_loco.cli.sim2sim", "an exported ONNX policy evaluated in C MuJoCo and in PyBullet, side by side"
+    ),
     "bench": Command("mushroom_loco.cli.bench", "run a benchmark script of the repository's benchmarks/"),
 }
 

@@ -98,6 +98,12 @@ class OnnxPolicy:
             raise OnnxPolicyError(f"{self.path} is an ONNX model but not a mushroom_loco policy (no {FORMAT!r})")
         self.obs_dim, self.act_dim = int(self.metadata["obs_dim"]), int(self.metadata["act_dim"])
 
+    deterministic = True  # the exported graph gives the mean action; evaluators set and restore this
+
+    def draw_action(self, obs: np.ndarray) -> np.ndarray:
+        """The evaluators' face of an agent (``TrackingEvaluator``, ``WalkingEvaluator``)."""
+        return self(obs).astype(float)
+
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         obs = np.asarray(obs, dtype=np.float32)
         single = obs.ndim == 1

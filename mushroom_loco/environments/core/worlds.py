@@ -28,6 +28,7 @@ import mujoco
 import numpy as np
 
 from mushroom_loco.environments.core.model import build_model
+from mushroom_loco.environments.core.pybullet_physics import PyBulletPhysics
 from mushroom_loco.environments.core.warp_physics import WarpBackendError, WarpPhysics
 from mushroom_loco.environments.mdp.control import ControlMode
 from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
@@ -58,7 +59,7 @@ def _model_changes(base: mujoco.MjModel, model: mujoco.MjModel) -> dict[str, np.
     }
 
 
-BACKENDS = ("mujoco", "warp")
+BACKENDS = ("mujoco", "warp", "pybullet")
 IN_USE = "these WorldPieces already run an env; build fresh ones for each env (pieces_of)"
 
 
@@ -156,8 +157,9 @@ class LocoWorlds:
         n_worlds (int, 1): N;
         seed (int, None): world i draws from ``np.random.default_rng(seed + i)``;
         n_threads (int, 2): threads stepping physics (worlds are dealt round-robin to them);
-        backend (str, "mujoco"): "mujoco" (C MuJoCo, ``mj_step`` per world on threads) or "warp"
-            (MuJoCo Warp, all worlds at once; ``warp_physics.WarpPhysics``);
+        backend (str, "mujoco"): "mujoco" (C MuJoCo, ``mj_step`` per world on threads), "warp"
+            (MuJoCo Warp, all worlds at once; ``warp_physics.WarpPhysics``) or "pybullet" (Bullet,
+            the sim-to-sim check's second engine; ``pybullet_physics.PyBulletPhysics``);
         device (str, None): the warp backend's device ("cuda", "cpu"; None: CUDA if there is one).
     """
 
@@ -172,6 +174,8 @@ class LocoWorlds:
     ) -> None:
         if backend not in BACKENDS:
             raise ValueError(f"unknown physics backend {backend!r}; expected one of {BACKENDS}")
+        if device is not None and backend != "warp":
+            raise ValueError(f"device={device!r} is an option of the warp backend, not of {backend!r}")
         timestep, n_substeps, horizon = pieces.timestep, pieces.n_substeps, pieces.horizon
         if n_substeps < 1 or not timestep > 0:
             raise ValueError(f"need n_substeps >= 1 and timestep > 0, got {n_substeps}, {timestep}")
@@ -182,7 +186,7 @@ class LocoWorlds:
         pieces.claim()
         self.pieces = pieces
         self.backend, self.device = backend, device
-        self._warp: WarpPhysics | None = None
+        self._engine: WarpPhysics | PyBulletPhysics | None = None  # physics outside C MuJoCo
         self.robot, self.control, self.goal_space = pieces.robot, pieces.control, pieces.goal
         self.reward = pieces.reward if pieces.reward is not None else Reward()
         self.hooks = tuple(pieces.hooks)
@@ -250,7 +254,7 @@ class LocoWorlds:
         # the calling thread steps the first chunk itself; the pool's threads step the others
         self._n_pool_threads = n_threads - 1
         self._pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
-        self._warp = self._warp_physics() if backend == "warp" else None
+        self._engine = self._external_engine()
 
     # snapshots (exact resume) ------------------------------------------------------------------
     def __getstate__(self) -> dict:
@@ -270,7 +274,7 @@ class LocoWorlds:
         state["models"] = None if shared else [_model_changes(self.model, m) for m in self.models]
         state["_pool"] = None
         state["_view"] = None
-        state["_warp"] = None  # rebuilt from the worlds' states on load
+        state["_engine"] = None  # rebuilt from the worlds' states on load
         return state
 
     def __setstate__(self, state: dict) -> None:
@@ -296,7 +300,14 @@ class LocoWorlds:
             self.datas.append(data)
         self._pool = ThreadPoolExecutor(self._n_pool_threads) if self._n_pool_threads > 0 else None
         self.backend, self.device = state.get("backend", "mujoco"), state.get("device")
-        self._warp = self._warp_physics() if self.backend == "warp" else None
+        self.__dict__.pop("_warp", None)  # snapshots of the first warp slice
+        self._engine = self._external_engine()
+
+    def _external_engine(self) -> WarpPhysics | PyBulletPhysics | None:
+        """The engine that steps the worlds when it is not C MuJoCo (the host ``MjData`` mirror it)."""
+        if self.backend == "pybullet":
+            return PyBulletPhysics(self.model, self.datas, self.robot)
+        return self._warp_physics() if self.backend == "warp" else None
 
     def _warp_physics(self) -> WarpPhysics:
         if self.control.per_substep and not hasattr(self.control, "linear_law"):
@@ -341,8 +352,8 @@ class LocoWorlds:
         self.reward.reset(ids)
         for hook in self.hooks:
             hook.on_reset(self, ids)
-        if self._warp is not None:
-            self._warp.load(self.datas, ids)
+        if self._engine is not None:
+            self._engine.load(self.datas, ids)
         view = self.view()
         info = {f"obs_{group}": obs(view) for group, obs in self.observations.items() if group != "policy"}
         return self.observation(view), info
@@ -513,8 +524,8 @@ class LocoWorlds:
         for i in ids:
             mujoco.mj_forward(self.models[i], self.datas[i])
             self.qpos[i], self.qvel[i] = self.datas[i].qpos, self.datas[i].qvel
-        if self._warp is not None:
-            self._warp.load(self.datas, ids)
+        if self._engine is not None:
+            self._engine.load(self.datas, ids)
         self._view = None
 
     def set_goal(self, ids: np.ndarray, goals: np.ndarray) -> None:
@@ -535,6 +546,8 @@ class LocoWorlds:
         if self._pool is not None:
             self._pool.shutdown()
             self._pool = None
+        if isinstance(self._engine, PyBulletPhysics):
+            self._engine.close()
 
     def _steps_of(self, interval: float | None) -> int:
         if interval is None:
@@ -568,9 +581,9 @@ class LocoWorlds:
         return np.array([data.actuator_force for data in self.datas])
 
     def _run_physics(self, active: np.ndarray | None) -> None:
-        if self._warp is not None:
+        if self._engine is not None:
             law = self.control.linear_law() if self.control.per_substep else None
-            self._warp.step(self.models, self.datas, self._ctrl, self.n_substeps, active, law)
+            self._engine.step(self.models, self.datas, self._ctrl, self.n_substeps, active, law)
             for i in range(self.n_worlds) if active is None else np.flatnonzero(active):
                 self.qpos[i], self.qvel[i] = self.datas[i].qpos, self.datas[i].qvel
             return

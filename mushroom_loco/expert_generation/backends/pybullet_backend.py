@@ -19,7 +19,7 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-from mushroom_loco.expert_generation.backends.conventions import (
+from mushroom_loco.kinematics.pybullet_conventions import (
     PyBulletMapping,
     mujoco_to_pybullet,
     pybullet_to_mujoco,

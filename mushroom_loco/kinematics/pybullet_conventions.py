@@ -19,7 +19,7 @@ so a URDF that differs needs only a different mapping. ``q_urdf = sign * q_spec 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from types import ModuleType
 
@@ -78,20 +78,23 @@ class PyBulletMapping:
         robot: RobotSpec,
         signs: Sequence[float] | None = None,
         offsets: Sequence[float] | None = None,
+        joint_name: Callable[[str], str] = a1_urdf_joint_name,
+        foot_link: Callable[[str], str] = a1_urdf_foot_link,
     ) -> PyBulletMapping:
-        """Look every spec joint and foot up by name in the loaded URDF ``body_id``."""
+        """Look every spec joint and foot up by name in the loaded URDF ``body_id`` (``joint_name``
+        and ``foot_link`` give a spec name's URDF name: pybullet_data's A1 by default)."""
         pb = pybullet_module
         n = pb.getNumJoints(body_id, physicsClientId=client_id)
         infos = [pb.getJointInfo(body_id, j, physicsClientId=client_id) for j in range(n)]
         joint_index = {info[1].decode(): info[0] for info in infos}
         link_index = {info[12].decode(): info[0] for info in infos}
         movable = tuple(info[0] for info in infos if info[2] != pb.JOINT_FIXED)
-        missing = [j for j in robot.joint_names if a1_urdf_joint_name(j) not in joint_index]
-        missing += [f for f in robot.feet if a1_urdf_foot_link(f) not in link_index]
+        missing = [j for j in robot.joint_names if joint_name(j) not in joint_index]
+        missing += [f for f in robot.feet if foot_link(f) not in link_index]
         if missing:
             raise KeyError(f"URDF has no joint/link for spec names {missing}")
-        indices = tuple(joint_index[a1_urdf_joint_name(j)] for j in robot.joint_names)
-        feet = tuple(link_index[a1_urdf_foot_link(f)] for f in robot.feet)
+        indices = tuple(joint_index[joint_name(j)] for j in robot.joint_names)
+        feet = tuple(link_index[foot_link(f)] for f in robot.feet)
         base = pb.getDynamicsInfo(body_id, -1, physicsClientId=client_id)
         foot_dyn = [pb.getDynamicsInfo(body_id, link, physicsClientId=client_id) for link in feet]
         return cls(
