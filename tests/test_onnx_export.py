@@ -92,3 +92,15 @@ def test_the_export_command_names_what_is_wrong(tmp_path, capsys):
     (tmp_path / "file").write_text("")
     assert cli(["export", "go2_trot", "--onnx", "--out", str(tmp_path / "file" / "p.onnx")]) == 2
     assert "a parent of it is a file" in capsys.readouterr().err
+
+
+def test_the_shipped_trot_walks_from_its_onnx_file_in_both_engines(tmp_path):
+    """The deploy loop end to end: zoo policy -> ONNX -> onnxruntime acting in MuJoCo and Bullet."""
+    from mushroom_loco.deployment.sim_to_sim import evaluate_in_engines
+
+    out = tmp_path / "go2.onnx"
+    assert cli(["export", "go2_trot", "--onnx", "--out", str(out)]) == 0
+    results = evaluate_in_engines(out, n_worlds=2, n_steps=100, env_options={"pushes": False})
+    for engine, metrics in results.items():
+        assert metrics["fall_rate"] == 0.0, engine
+        assert metrics["vel_rms"] < 0.4, engine  # commands of 0-1.5 m/s are tracked, not stood still

@@ -34,6 +34,9 @@ if TYPE_CHECKING:
     from mushroom_loco.robots import RobotSpec
 
 
+SUPPORTED_ROBOTS = ("a1", "go2")
+
+
 class PyBulletBackendError(ValueError):
     """A model or option the pybullet backend does not simulate."""
 
@@ -49,6 +52,12 @@ class PyBulletPhysics:
         import pybullet as p
         import pybullet_data
 
+        if robot.name not in SUPPORTED_ROBOTS:
+            raise PyBulletBackendError(
+                f"the pybullet backend runs the quadrupeds {SUPPORTED_ROBOTS}, not {robot.name!r}: Bullet "
+                "applies joint torques explicitly, and the G1's PD damping on its light wrist and ankle "
+                "links is unstable at the training rate (thrown off the ground within 0.1 s)"
+            )
         if model.opt.gravity[2] >= 0 or np.any(model.opt.gravity[:2]):
             raise PyBulletBackendError(f"gravity must point down -z, got {model.opt.gravity}")
         bad = [i for i in range(model.nu) if model.actuator_trntype[i] != 0 or model.actuator_dyntype[i] != 0]

@@ -11,6 +11,7 @@ so forward kinematics can be compared point by point. What URDF cannot say is re
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from xml.sax.saxutils import quoteattr
 
@@ -41,7 +42,9 @@ class JointDynamics:
 
 
 def _origin(pos: np.ndarray, quat_wxyz: np.ndarray) -> str:
-    rpy = Rotation.from_quat(np.roll(quat_wxyz, -1)).as_euler("xyz")  # URDF rpy: fixed axes x, y, z
+    with warnings.catch_warnings():  # at gimbal lock scipy folds the angles; the rotation is the same
+        warnings.simplefilter("ignore", UserWarning)
+        rpy = Rotation.from_quat(np.roll(quat_wxyz, -1)).as_euler("xyz")  # URDF rpy: fixed axes x, y, z
     return f'<origin xyz="{" ".join(f"{v:.10g}" for v in pos)}" rpy="{" ".join(f"{v:.10g}" for v in rpy)}"/>'
 
 
