@@ -16,10 +16,13 @@ SCHEDULE = dict(n_envs=64, n_steps_per_env=64, n_iterations_per_epoch=25, n_eval
 
 @pytest.mark.slow
 def test_the_prior_keeps_training_episodes_long_from_the_start(tmp_path):
+    """Our first reading of the MDP (``mdp="v1"``: episodes start in the clip's moving state), where
+    motion imitation falls at once; from the authors' standing start (``mdp="authors"``) it stands."""
     rows = {
         method: experiment(
             env_name="UnitreeGo2.trot",
             method=method,
+            mdp="v1",
             results_dir=str(tmp_path / method),
             **{**SCHEDULE, "n_epochs": 1, "n_iterations_per_epoch": 5, "n_eval_steps": 50},
         )
@@ -35,6 +38,7 @@ def test_motion_imitation_learns_to_track_the_trot_command(tmp_path):
     row = experiment(
         env_name="UnitreeGo2.trot",
         method="motion_imitation",
+        mdp="v1",
         n_epochs=12,
         results_dir=str(tmp_path),
         **SCHEDULE,

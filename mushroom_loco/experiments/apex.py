@@ -31,6 +31,7 @@ from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
 from mushroom_loco.registry import Registry
 
 __all__ = [
+    "MDP_READINGS",
     "METHODS",
     "HYPER_PARAMETERS",
     "Method",
@@ -58,9 +59,21 @@ METHODS.register(
 METHODS.register(
     "deepmimic", Method(prior=False, multi_critic=True, tracking=True, reward_weights="deepmimic")
 )
+# How the Go2's MDP reads the APEX authors' code (docs/apex_mdp.md). "authors": episodes start at
+# frame 0 from the default pose, the single-gait actor does not observe the phase, the prior is
+# undamped, imitation rewards compare with the prior's frame, and the evaluation adds Table 2's
+# forward-only error after 100 start-up steps. "v1": our first reading (RSI with the clip's
+# state, phase observed, damped prior, next-frame rewards), what docs/results/apex_go2 ran.
+MDP_READINGS: Registry[dict] = Registry("APEX MDP reading")
+MDP_READINGS.register(
+    "authors",
+    {"reference_state_init": False, "policy_phase": False, "prior_damping": False, "reward_frame": "prior"},
+)
+MDP_READINGS.register("v1", {})
+AUTHORS_SKIPPED_EVAL_STEPS = 100
 REWARD_GROUPS = ("task", "imitation")
 STYLE_GROUPS = ("task", "style")  # the style reward in the imitation group's place
-BEST_METRICS = {"vel_rms": "min", "height_rms": "min", "episode_length": "max"}
+BEST_METRICS = {"vel_rms": "min", "vel_x_rms": "min", "height_rms": "min", "episode_length": "max"}
 # n_epochs is not among them: the prior schedule is defined on the fraction of the whole run
 RESUMABLE_KEYS = ("checkpoint_every", "torch_threads", "results_dir")
 
@@ -89,7 +102,7 @@ def evaluation_env_options(config: dict) -> dict:
     """The env options of an APEX run's evaluation env, from its config.json: the same PD law and
     domain randomization as in training, pushes only if it evaluated with them, and the method's
     tracking / discriminator-feature options (what play, the zoo and export rebuild)."""
-    options = {}
+    options = dict(MDP_READINGS.get(config.get("mdp", "v1")))  # runs of before the option: v1
     if "pd_law" in config:
         options["pd_law"] = config["pd_law"]
     if config.get("randomization") is False:
@@ -107,6 +120,7 @@ def evaluation_env_options(config: dict) -> dict:
 def experiment(
     env_name: str = "UnitreeGo2.trot",
     method: str = "apex",
+    mdp: str = "authors",
     prior_kind: str = "exponential",
     n_epochs: int = 50,
     n_iterations_per_epoch: int = 10,
@@ -134,6 +148,8 @@ def experiment(
     Args:
         env_name: a Go2 task with a reference (UnitreeGo2.trot | pace | pronk | canter | multi | gaits);
         method: apex | motion_imitation | single_critic | amp | amp_bce | add | deepmimic (``METHODS``);
+        mdp: authors | v1, how the env reads the authors' code (``MDP_READINGS``; v1: the first
+            reading, which docs/results/apex_go2 ran; runs of before the option resume with v1);
         prior_kind: exponential | cosine | discrete (``ActionPriorSchedule``, on the fraction of this
             run's iterations);
         n_epochs: epochs of the run (each: PPO iterations, an evaluation, a metrics.csv row);
@@ -151,7 +167,7 @@ def experiment(
         backend: mujoco | warp, the physics of the training and evaluation envs (warp: MuJoCo Warp);
         device: the warp backend's device (cuda, cpu; empty: CUDA if there is one);
         checkpoint_every: epochs between checkpoints (agent_epoch_<E>.pt and the resume point);
-        best_metric: vel_rms | height_rms | episode_length picks ``agent_best.pt``;
+        best_metric: vel_rms | vel_x_rms (mdp authors) | height_rms | episode_length picks ``agent_best.pt``;
         torch_threads: torch's intra-op threads;
         seed: seed of torch, numpy and the worlds' generators; the run writes <results_dir>/<seed>/;
         results_dir: folder of the runs, one subfolder per seed;
@@ -162,6 +178,11 @@ def experiment(
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
     physics = physics_options(arguments)
+    reading = MDP_READINGS.get(mdp)
+    if mdp == "v1":  # not recorded: run folders of before the option hold this configuration
+        arguments.pop("mdp")
+    if best_metric == "vel_x_rms" and mdp == "v1":
+        raise ValueError("best_metric='vel_x_rms' is measured by the authors' evaluation: pass mdp='authors'")
     hyper, labels = HYPER_PARAMETERS.split(options)
     chosen = METHODS.get(method)
     check_counts(
@@ -182,8 +203,10 @@ def experiment(
         reward_weights=chosen.reward_weights or reward_weights,
         randomization=APEX_RANDOMIZATION if randomization else None,
         pd_law=pd_law,
+        **reading,
         **method_env_options(chosen),
     )
+    skipped = min(AUTHORS_SKIPPED_EVAL_STEPS, n_eval_steps // 2) if mdp == "authors" else 0
 
     def build(run_dir: Path) -> OnPolicyTrainer:
         env, eval_env = train_eval_envs(
@@ -204,15 +227,17 @@ def experiment(
         runner = OnPolicyRunner(
             env, agent, n_steps_per_env, reward_groups=groups, prior_schedule=prior, style=style
         )
-        return OnPolicyTrainer(runner, TrackingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
+        evaluator = TrackingEvaluator(eval_env, n_eval_steps, forward_metric=mdp == "authors", skip_steps=skipped)
+        return OnPolicyTrainer(runner, evaluator, n_iterations_per_epoch)
 
     record = {**hyper, "labels": labels, **disc_record}
     return run_study(arguments, record, BEST_METRICS, build, log=_log, resumable_keys=RESUMABLE_KEYS)
 
 
 def _log(row: dict) -> str:
+    forward = f", forward {row['vel_x_rms']:.3f}" if "vel_x_rms" in row else ""
     return (
-        f"vel RMS {row['vel_rms']:.3f}, height RMS {row['height_rms']:.3f}, "
+        f"vel RMS {row['vel_rms']:.3f}{forward}, height RMS {row['height_rms']:.3f}, "
         f"length {row['episode_length']:.0f}, "
         f"w {row['action_prior_weight']:.2f}, {row['env_steps']} steps, {row['wall_time']:.0f} s"
     )

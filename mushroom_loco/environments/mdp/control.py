@@ -103,11 +103,12 @@ class PositionControl(ControlMode):
 class PDControl(ControlMode):
     """PD position control computed at every physics substep, with an additive action prior:
 
-        τ = clip(m·(kp·(q0 + s·a − q + δ) − kd·q̇ + w·(kp·(q_ref − q) − kd·q̇)), ±τ_max)
+        τ = clip(m·(kp·(q0 + s·a − q + δ) − kd·q̇ + w·(kp·(q_ref − q) − d·kd·q̇)), ±τ_max)
 
     (APEX, eq. 2: the prior torque w·Kp(q_ref − q) pulls towards a reference pose
-    with a weight w the training schedule decays; the authors' code, ``decap_position``, damps the
-    prior with its own −kd·q̇ term, as here; w = 0 is the deployment controller; the core
+    with a weight w the training schedule decays; ``prior_damping`` d = 1 damps the prior with its
+    own −kd·q̇ term, as the authors' A1 and G1 code does, d = 0 leaves it undamped, as their Go2
+    code, ``Go2._compute_torques``, does (docs/apex_mdp.md); w = 0 is the deployment controller; the core
     sets w from ``TrainingProgress.action_prior_weight`` before each step). ``kp``, ``kd``, the
     motor offsets δ and strengths m are per-world (N, n_joints) arrays that randomization sets
     (as the APEX authors' code: offsets inside the P term, strength on the total).
@@ -127,7 +128,8 @@ class PDControl(ControlMode):
         law (str, "python"): "python" or "actuator", see above;
         action_clip (float, 1.0): actions are clipped to ±action_clip before scaling (1: the
             thesis's box; legged_gym, on which APEX runs, clips at 100, i.e. not at all in practice:
-            its reference gaits need targets up to ~1.2 rad, ~5 units of 0.25 rad, from q0).
+            its reference gaits need targets up to ~1.2 rad, ~5 units of 0.25 rad, from q0);
+        prior_damping (bool, True): the prior's own −kd·q̇ term (d above).
     """
 
     name = "pd"
@@ -139,6 +141,7 @@ class PDControl(ControlMode):
         default_pose=None,
         law: str = "python",
         action_clip: float = 1.0,
+        prior_damping: bool = True,
     ) -> None:
         if law not in ("actuator", "python"):
             raise ValueError(f"PDControl law must be 'actuator' or 'python', got {law!r}")
@@ -146,6 +149,7 @@ class PDControl(ControlMode):
             raise ValueError(f"PDControl action_clip must be > 0, got {action_clip}")
         self.law = law
         self.action_clip = float(action_clip)
+        self.prior_damping = bool(prior_damping)
         self.per_substep = law == "python"
         self._robot = robot
         self.action_scale = action_scale
@@ -199,8 +203,8 @@ class PDControl(ControlMode):
 
     def begin_step(self, action: np.ndarray, ids: np.ndarray) -> None:
         """Targets q0 + s·clip(a) of worlds ``ids`` for the coming control step, and the law folded
-        into τ = A − B·q − C·q̇ (A = m·kp·(target + δ + w·q_ref), B = m·kp·(1 + w), C = m·kd·(1 + w)) so that
-        each substep costs three products."""
+        into τ = A − B·q − C·q̇ (A = m·kp·(target + δ + w·q_ref), B = m·kp·(1 + w), C = m·kd·(1 + d·w))
+        so that each substep costs three products."""
         clip = self.action_clip
         self.targets[ids] = self.default_pose + self.action_scale * np.clip(action, -clip, clip)
         kp, strength, w = self.kp[ids], self.motor_strengths[ids], self.prior_weight
@@ -208,7 +212,8 @@ class PDControl(ControlMode):
             strength * kp * (self.targets[ids] + self.motor_offsets[ids] + w * self.prior_targets[ids])
         )
         self._b[ids] = strength * kp * (1.0 + w)
-        self._c[ids] = strength * self.kd[ids] * (1.0 + w)
+        damped = w if getattr(self, "prior_damping", True) else 0.0  # snapshots of before the option
+        self._c[ids] = strength * self.kd[ids] * (1.0 + damped)
 
     def substep_torques(
         self, ids: np.ndarray, joint_pos: np.ndarray, joint_vel: np.ndarray, time: np.ndarray

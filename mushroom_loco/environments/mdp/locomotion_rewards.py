@@ -62,7 +62,7 @@ class BodyHeight(RewardTerm):
 
     def __call__(self, ctx: RewardContext) -> np.ndarray:
         height = ctx.view.qpos[:, ctx.view.layout.base_pos[2]]
-        target = self.target if self.reference is None else self.reference.base_height[self.reference.frame]
+        target = self.target if self.reference is None else self.reference.base_height[self.reference.scored_frame]
         return (height - target) ** 2
 
 
@@ -95,7 +95,7 @@ class ImitationJointAngles(RewardTerm):
         self.reference, self.sigma = reference, sigma
 
     def __call__(self, ctx: RewardContext) -> np.ndarray:
-        err = ctx.view.qpos[:, ctx.view.layout.joint_pos] - self.reference.joint_pos[self.reference.frame]
+        err = ctx.view.qpos[:, ctx.view.layout.joint_pos] - self.reference.joint_pos[self.reference.scored_frame]
         return np.exp(-np.mean(err * err, axis=-1) / self.sigma)
 
 
@@ -106,7 +106,7 @@ class ImitationFootPositions(RewardTerm):
     def __call__(self, ctx: RewardContext) -> np.ndarray:
         view = ctx.view
         feet = view.site_positions(view.robot.feet) - view.qpos[:, view.layout.base_pos][:, None, :]
-        err = view.to_heading(feet) - self.reference.feet_heading[self.reference.frame]
+        err = view.to_heading(feet) - self.reference.feet_heading[self.reference.scored_frame]
         return np.exp(-np.sum(err * err, axis=(1, 2)) / self.sigma)
 
 
@@ -116,7 +116,7 @@ class ImitationOrientation(RewardTerm):
 
     def __call__(self, ctx: RewardContext) -> np.ndarray:
         quat = ctx.view.qpos[:, ctx.view.layout.base_quat]
-        reference = self.reference.base_quat[self.reference.frame]
+        reference = self.reference.base_quat[self.reference.scored_frame]
         sign = np.where(np.sum(quat * reference, axis=-1) < 0.0, -1.0, 1.0)[:, None]  # q and −q agree
         err = quat - sign * reference
         return np.exp(-np.sum(err * err, axis=-1) / self.sigma)

@@ -53,7 +53,8 @@ class MultiGaitReference(ReferenceMotion):
         observed_phase (str, "progress"): "progress": φ = (k + local/len_k)/K as APEX's paper
             describes; "midpoint": the interval's midpoint (k + 0.5)/K, constant per gait, so that
             training sees the very values that ``hold_phase`` holds at deployment (the authors'
-            released code observes a per-skill constant in its multi-skill mode).
+            released code observes a per-skill constant in its multi-skill mode);
+        reward_frame (str, "next"): as ``ReferenceMotion``'s.
 
     Per world (after ``bind``): ``gait`` (index), ``local`` (frame in the gait's clip), ``frame``
     (row of the concatenation). Randomness comes only from the worlds' generators.
@@ -66,6 +67,7 @@ class MultiGaitReference(ReferenceMotion):
         commands_from_clip: bool = True,
         switch_interval: float | None = None,
         observed_phase: str = "progress",
+        reward_frame: str = "next",
     ) -> None:
         gaits = list(gaits)
         _check_gaits(gaits)
@@ -84,7 +86,9 @@ class MultiGaitReference(ReferenceMotion):
         self.switch_interval = switch_interval
         self.observed_phase = observed_phase
         self.held: float | None = None
-        super().__init__(concatenate(self.clips), rsi=rsi, commands_from_clip=commands_from_clip)
+        super().__init__(
+            concatenate(self.clips), rsi=rsi, commands_from_clip=commands_from_clip, reward_frame=reward_frame
+        )
 
     # phase <-> gait ----------------------------------------------------------------------------
     def gait_of(self, phase: float) -> int:
@@ -124,6 +128,7 @@ class MultiGaitReference(ReferenceMotion):
             self.gait[i] = gait
             self.local[i] = rng.integers(self.lengths[gait]) if self.rsi else 0
             self.frame[i] = self.starts[gait] + self.local[i]
+            self._mark_reset(i)
             if self.rsi:
                 self._put_in_clip_state(worlds, i)
         if self.rsi:
@@ -131,6 +136,7 @@ class MultiGaitReference(ReferenceMotion):
         self._publish(worlds, ids)
 
     def after_step(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
+        self._previous_frame[ids] = self.frame[ids]
         self.local[ids] = (self.local[ids] + 1) % self.lengths[self.gait[ids]]
         self.frame[ids] = self.starts[self.gait[ids]] + self.local[ids]
         self._publish(worlds, ids)

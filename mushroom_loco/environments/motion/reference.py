@@ -6,7 +6,9 @@ one frame (looping). It publishes, per world: the phase φ = frame / length (the
 ``phase_linear`` observation terms), the reference joint angles as the control law's prior
 targets (``PDControl.prior_targets``), and, if asked, the clip's velocity command as the goal.
 Imitation reward terms read ``joint_pos``, ``feet_heading``, ``base_quat`` and ``base_height`` at
-``frame`` from it.
+``scored_frame`` from it: the frame the step was rewarded against, ``reward_frame="next"`` the one
+it advanced to (our first reading), ``"prior"`` the one whose joint angles the prior pulled towards
+during the step (the APEX authors' code, docs/apex_mdp.md).
 """
 
 from __future__ import annotations
@@ -23,19 +25,33 @@ if TYPE_CHECKING:
     from mushroom_loco.environments.core.worlds import LocoWorlds
 
 
+REWARD_FRAMES = ("next", "prior")
+
+
 class ReferenceMotion(Hook):
     """One clip (a ``TrajectoryDataset`` of the env's robot, at the env's control rate).
 
     Args:
         clip (TrajectoryDataset): the reference; ``goals`` (if present) hold its velocity commands;
         rsi (bool, True): start episodes at a random frame, in the clip's state;
-        commands_from_clip (bool, True): the goal of each step is the clip's command at the frame.
+        commands_from_clip (bool, True): the goal of each step is the clip's command at the frame;
+        reward_frame (str, "next"): which frame a step's imitation rewards compare with: "next" (the
+            frame the step advanced to) or "prior" (the frame the prior's targets came from).
     """
 
-    def __init__(self, clip: TrajectoryDataset, rsi: bool = True, commands_from_clip: bool = True) -> None:
+    def __init__(
+        self,
+        clip: TrajectoryDataset,
+        rsi: bool = True,
+        commands_from_clip: bool = True,
+        reward_frame: str = "next",
+    ) -> None:
         if commands_from_clip and clip.goals is None:
             raise ValueError("commands_from_clip needs a clip with goals (its velocity commands)")
+        if reward_frame not in REWARD_FRAMES:
+            raise ValueError(f"unknown reward_frame {reward_frame!r}; expected one of {REWARD_FRAMES}")
         self.clip, self.rsi, self.commands_from_clip = clip, rsi, commands_from_clip
+        self.reward_frame = reward_frame
         self.length = len(clip.qpos)
 
     def bind(self, worlds: LocoWorlds) -> None:
@@ -56,17 +72,23 @@ class ReferenceMotion(Hook):
         self.base_quat = self.clip.qpos[:, layout.base_quat]
         self.base_height = base[:, 2].copy()
         self.frame = np.zeros(worlds.n_worlds, dtype=int)
+        self._previous_frame = np.zeros(worlds.n_worlds, dtype=int)
         self._control = worlds.control if hasattr(worlds.control, "prior_targets") else None
         self._xy = layout.base_pos[:2]
 
     def on_reset(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
         for i in ids:
             self.frame[i] = worlds.rngs[i].integers(self.length) if self.rsi else 0
+            self._mark_reset(i)
             if self.rsi:
                 self._put_in_clip_state(worlds, i)
         if self.rsi:
             worlds.refresh(ids)
         self._publish(worlds, ids)
+
+    def _mark_reset(self, i: int) -> None:
+        if hasattr(self, "_previous_frame"):
+            self._previous_frame[i] = self.frame[i]
 
     def _put_in_clip_state(self, worlds: LocoWorlds, i: int) -> None:
         """RSI: world i in the clip's state at its frame, xy at the origin (call ``refresh`` after)."""
@@ -76,8 +98,16 @@ class ReferenceMotion(Hook):
         data.qvel[:] = self.clip.qvel[self.frame[i]]
 
     def after_step(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
+        self._previous_frame[ids] = self.frame[ids]
         self.frame[ids] = (self.frame[ids] + 1) % self.length
         self._publish(worlds, ids)
+
+    @property
+    def scored_frame(self) -> np.ndarray:
+        """(N,) the frame each world's imitation rewards of the last step compare with."""
+        if getattr(self, "reward_frame", "next") == "prior":  # snapshots of before the option: "next"
+            return self._previous_frame
+        return self.frame
 
     def _publish(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
         frames = self.frame[ids]

@@ -182,6 +182,13 @@ class UnitreeGo2(LocoEnv):
         pushes (VelocityPush | bool, True): True: APEX's pushes (every 5 s, ±2.0 m/s xy, ±1.5 rad/s
             yaw), a ``VelocityPush`` of your own, or False: off;
         reference_state_init (bool, True): start at a random frame of the clip, in its state;
+        policy_phase (bool, True): the policy observes the reference's phase (``phase_linear``; the
+            critic always does). The authors' single-gait actor does not (docs/apex_mdp.md);
+            multi-gait tasks always observe it (it selects the gait);
+        prior_damping (bool, True): the action prior's own −kd·q̇ term (``PDControl``); the
+            authors' Go2 code has none;
+        reward_frame (str, "next"): the frame imitation rewards compare with (``ReferenceMotion``):
+            "next" (the one the step advanced to) or "prior" (the authors': the prior's frame);
         commands (VelocityCommand, None): ranges of the ``velocity`` task (default vx ∈ [0.2, 2],
             ωz ∈ [−1.5, 1.5], resampled every 5 s); reference tasks take the clip's command;
         gait_switch_interval (float, None): ``gaits`` task only: seconds between gait switches
@@ -216,6 +223,9 @@ class UnitreeGo2(LocoEnv):
         randomization: RandomizationRanges | None = APEX_RANDOMIZATION,
         pushes: VelocityPush | bool = True,
         reference_state_init: bool = True,
+        policy_phase: bool = True,
+        prior_damping: bool = True,
+        reward_frame: str = "next",
         commands: VelocityCommand | None = None,
         pd_law: str = "python",
         gait_switch_interval: float | None = None,
@@ -242,10 +252,13 @@ class UnitreeGo2(LocoEnv):
                 rsi=reference_state_init,
                 switch_interval=gait_switch_interval,
                 observed_phase="midpoint",
+                reward_frame=reward_frame,
             )
             hooks.append(reference)
         elif go2_task.clip is not None:
-            reference = ReferenceMotion(reference_clip(go2_task.clip), rsi=reference_state_init)
+            reference = ReferenceMotion(
+                reference_clip(go2_task.clip), rsi=reference_state_init, reward_frame=reward_frame
+            )
             hooks.append(reference)
         else:
             hooks.append(CommandResampler(interval=5.0))
@@ -256,7 +269,8 @@ class UnitreeGo2(LocoEnv):
             hooks.append(ModelRandomizer(randomization, redraw="reset"))
         if pushes:
             hooks.append(VelocityPush() if pushes is True else pushes)
-        policy = POLICY_TERMS + (("phase_linear",) if reference is not None else ())
+        observes_phase = reference is not None and (policy_phase or bool(go2_task.gaits))
+        policy = POLICY_TERMS + (("phase_linear",) if observes_phase else ())
         critic = CRITIC_TERMS + (("phase_linear",) if reference is not None else ())
         groups = {"critic": critic}
         terminations = ()
@@ -276,7 +290,13 @@ class UnitreeGo2(LocoEnv):
             reward = Reward(groups=scaled_by(reward_groups(reward_weights, reference), control_dt))
         pieces = WorldPieces(
             robot=robot,
-            control=PDControl(robot, action_scale=0.25, law=pd_law, action_clip=LEGGED_GYM_ACTION_CLIP),
+            control=PDControl(
+                robot,
+                action_scale=0.25,
+                law=pd_law,
+                action_clip=LEGGED_GYM_ACTION_CLIP,
+                prior_damping=prior_damping,
+            ),
             goal=commands if commands is not None else VelocityCommand(),
             fall_limits=GO2_FALL_LIMITS,
             initial_state=DefaultPose(robot.default_qpos, robot.nv),
