@@ -80,3 +80,20 @@ def test_v1_is_not_recorded_so_runs_of_before_the_option_resume(tmp_path):
         experiment(mdp="authors", results_dir=str(tmp_path / "v1"), **{**small, "n_epochs": 2})
     with pytest.raises(ValueError, match="vel_x_rms"):
         experiment(mdp="v1", best_metric="vel_x_rms", results_dir=str(tmp_path / "x"), **small)
+
+
+def test_each_table_2_method_differs_from_apex_only_where_the_authors_code_does():
+    """Motion imitation: the prior off (``control_type: position``), nothing else; the single-critic
+    ablation: one critic; AMP: no prior, a discriminator's reward in the imitation group's place.
+    Same env (DR, pushes, regularization, task terms) for all of them."""
+    from dataclasses import replace
+
+    from mushroom_loco.experiments.apex import METHODS, method_env_options
+
+    apex = METHODS.get("apex")
+    assert METHODS.get("motion_imitation") == replace(apex, prior=False)
+    assert METHODS.get("single_critic") == replace(apex, multi_critic=False)
+    assert METHODS.get("amp") == replace(apex, prior=False, adversarial="AMP")
+    base = method_env_options(apex)
+    assert method_env_options(METHODS.get("motion_imitation")) == base == method_env_options(METHODS.get("single_critic"))
+    assert method_env_options(METHODS.get("amp")) == {**base, "discriminator_features": True}
