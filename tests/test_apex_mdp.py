@@ -97,3 +97,13 @@ def test_each_table_2_method_differs_from_apex_only_where_the_authors_code_does(
     base = method_env_options(apex)
     assert method_env_options(METHODS.get("motion_imitation")) == base == method_env_options(METHODS.get("single_critic"))
     assert method_env_options(METHODS.get("amp")) == {**base, "discriminator_features": True}
+
+
+def test_a_step_with_every_world_masked_out_moves_nothing():
+    """The per-substep PD path once raised a broadcast error on an all-False mask."""
+    env = BatchedLocoEnv("UnitreeGo2.trot", 3, seed=0, **OFF)
+    env.reset()
+    before = env.core.qpos.copy()
+    _, _, absorbing, _ = env.step(np.zeros((3, 12)), mask=np.zeros(3, dtype=bool))
+    np.testing.assert_array_equal(env.core.qpos, before)
+    assert not absorbing.any()

@@ -604,6 +604,8 @@ class LocoWorlds:
             self.qvel[i] = data.qvel
 
     def _step_substep_law(self, ids: np.ndarray) -> None:
+        if not len(ids):  # every world of this chunk masked out
+            return
         datas = [self.datas[i] for i in ids]
         models = [self.models[i] for i in ids]
         joint_pos, joint_vel = self._idx.joint_pos, self._idx.joint_vel
