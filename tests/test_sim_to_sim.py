@@ -118,6 +118,10 @@ def test_the_loop_observes_bullets_state_as_the_mujoco_env_would():
 def test_bad_inputs_are_refused_with_a_reason():
     with pytest.raises(PyBulletBackendError, match="quadrupeds"):
         BatchedLocoEnv("UnitreeG1.walk", n_worlds=1, backend="pybullet")
+    randomized = BatchedLocoEnv("UnitreeGo2.trot", n_worlds=1, backend="pybullet", pushes=False)  # APEX's DR
+    with pytest.raises(PyBulletBackendError, match="centre-of-mass"):
+        randomized.reset()
+        randomized.step(np.zeros((1, 12)))
     with pytest.raises(ValueError, match="device='cuda' is an option of the warp backend"):
         BatchedLocoEnv("UnitreeGo2.trot", n_worlds=1, backend="pybullet", device="cuda")
     model = mujoco.MjModel.from_xml_string(

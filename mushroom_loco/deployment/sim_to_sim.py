@@ -3,7 +3,8 @@
 The policy acts from its ONNX file (onnxruntime, as on a robot); the env is the one named in the
 file's metadata, built once per engine (``backend="mujoco"`` / ``"pybullet"``) with the same
 seed, so both engines start from the same states, see the same commands and observe through the
-same terms; ``TrackingEvaluator`` measures both (APEX's Table 2 columns: velocity and height RMS,
+same terms; the nominal robot (no domain randomization) and no pushes, unless asked for, so the
+gap is the engines' alone; ``TrackingEvaluator`` measures both (APEX's Table 2 columns: velocity and height RMS,
 episode length, falls). The gap between the two rows is the policy's sim-to-sim gap.
 
     python -m mushroom_loco.deployment.sim_to_sim go2_trot.onnx --worlds 8 --steps 500
@@ -17,6 +18,7 @@ import sys
 from pathlib import Path
 
 ENGINES = ("mujoco", "pybullet")
+NOMINAL = {"randomization": None, "pushes": False}  # the robot as specified, undisturbed
 
 
 def evaluate_in_engines(
@@ -28,7 +30,8 @@ def evaluate_in_engines(
     env_options: dict | None = None,
 ) -> dict[str, dict[str, float]]:
     """``{engine: TrackingEvaluator metrics}`` of the ONNX policy at ``policy_path``;
-    ``env_options`` override those of the file's metadata (e.g. ``pushes=False``)."""
+    ``env_options`` override those of the file's metadata and the defaults (no randomization, no
+    pushes)."""
     from mushroom_loco.deployment.onnx_policy import OnnxPolicy
     from mushroom_loco.environments.core.batched import BatchedLocoEnv
     from mushroom_loco.evaluation.tracking import TrackingEvaluator
@@ -37,7 +40,7 @@ def evaluate_in_engines(
     env_name = policy.metadata.get("env_name")
     if not env_name:
         raise ValueError(f"{policy_path} names no env in its metadata; export it from a run folder or zoo name")
-    options = {**(policy.metadata.get("env_options") or {}), **(env_options or {})}
+    options = {**(policy.metadata.get("env_options") or {}), **NOMINAL, **(env_options or {})}
     results = {}
     for engine in engines:
         env = BatchedLocoEnv(env_name, n_worlds, seed=seed, n_threads=1, backend=engine, **options)

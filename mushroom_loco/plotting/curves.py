@@ -26,6 +26,7 @@ METRIC_RANGES = {
     "fall_rate": (0.0, 1.0),
     "disc_acc": (0.0, 1.0),
     "vel_rms": (0.0, np.inf),
+    "vel_x_rms": (0.0, np.inf),
     "height_rms": (0.0, np.inf),
     "touchdowns_per_s": (0.0, np.inf),
 }

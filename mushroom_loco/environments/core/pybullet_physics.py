@@ -13,7 +13,8 @@ friction as Bullet's velocity motor at target 0 with that force. Rotor inertia (
 0.01 kg·m² on the Go2) has no Bullet field and is left out — a real difference of the engines'
 robots, reported with the results. Contact: the plane has friction 1 and each link the larger of
 its geoms' and the floor's MuJoCo friction (MuJoCo takes the larger of a pair, Bullet multiplies).
-One DIRECT client per world; per-world masses and friction (domain randomization) are applied.
+One DIRECT client per world; per-world masses, inertias and friction (domain randomization) are
+applied; a per-world centre-of-mass offset is refused (Bullet cannot move a loaded link's).
 """
 
 from __future__ import annotations
@@ -235,6 +236,11 @@ class PyBulletPhysics:
         bodies. Bullet recomputes a link's inertia from its collision shapes when only its mass is
         given, so the principal moments loaded from the URDF go with it, scaled as the model's."""
         p, cid, body = self._p, self.clients[i], self.bodies[i]
+        if model is not self._nominal and not np.array_equal(model.body_ipos, self._nominal.body_ipos):
+            raise PyBulletBackendError(
+                "a per-world centre-of-mass offset (domain randomization's base_com) cannot be given to a "
+                "loaded Bullet body; evaluate with randomization=None or ranges without base_com"
+            )
         written = self._written_mass[i]
         if written is None:
             written = self._written_mass[i] = (self._nominal.body_mass.copy(), self._nominal.body_inertia.copy())
