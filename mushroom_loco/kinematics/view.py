@@ -103,6 +103,21 @@ class StateView:
         return value
 
     @property
+    def terrain(self):
+        """The env's terrain (a ``Terrain``: ``height_at(xy)``), None on flat ground or dataset rows."""
+        return self._hook_state.get("terrain")
+
+    @property
+    def base_height(self) -> np.ndarray:
+        """(N,) base z above the ground under the base: the world z on flat ground (the very
+        array), ``z − terrain.height_at(xy)`` where the env has a terrain (published as "terrain")."""
+        z = self.qpos[:, self.layout.base_pos[2]]
+        terrain = self.terrain
+        if terrain is None:
+            return z
+        return self.cached("base_height", lambda: z - terrain.height_at(self.qpos[:, self.layout.base_pos[:2]]))
+
+    @property
     def action(self) -> np.ndarray:
         return self.require("action", self._action)
 

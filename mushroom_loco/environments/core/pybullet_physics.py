@@ -71,6 +71,8 @@ class PyBulletPhysics:
         text, self.joint_dynamics = model_to_urdf(model, robot.base_body, tuple(robot.feet))
         self._nominal = model
         floor = model.geom("floor").id
+        if model.geom_type[floor] != mujoco.mjtGeom.mjGEOM_PLANE:
+            raise PyBulletBackendError("the pybullet backend has a plane for ground; terrain is not built in Bullet")
         self._actuator_joints = model.actuator_trnid[:, 0].copy()
         self._joint_of_spec = np.array([model.joint(name).id for name in robot.joint_names])
         self._qpos_of_joint = model.jnt_qposadr[self._joint_of_spec]

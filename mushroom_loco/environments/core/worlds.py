@@ -99,6 +99,7 @@ class WorldPieces:
     n_substeps: int = 10  # physics steps per control step
     horizon: int = 1000  # control steps until a time-out
     gamma: float = 0.99
+    terrain: object | None = None  # a ``terrain.Terrain`` replacing the floor plane (None: flat)
     task_parts: dict[str, object] = field(default_factory=dict)
 
     def claim(self) -> None:
@@ -194,7 +195,8 @@ class LocoWorlds:
         self.dt = timestep * n_substeps
         self.progress = TrainingProgress()
 
-        self.model = build_model(self.robot, self.control, timestep, pieces.contact_model)
+        self.terrain = getattr(pieces, "terrain", None)
+        self.model = build_model(self.robot, self.control, timestep, pieces.contact_model, self.terrain)
         self.models = [self.model] * n_worlds
         self.datas = [mujoco.MjData(self.model) for _ in range(n_worlds)]
         self.layout = StateLayout.from_model(self.model, self.robot)
@@ -243,6 +245,8 @@ class LocoWorlds:
         self.terminations = tuple(pieces.terminations)
         # what hooks publish for observation terms, rewards and terminations (by name, filled in bind)
         self.hook_state: dict[str, object] = {}
+        if self.terrain is not None:  # heights above the ground (StateView.base_height), height scans
+            self.hook_state["terrain"] = self.terrain
 
         self.control.bind(n)
         self.reward.bind(n, len(self.robot.foot_geoms))
@@ -395,7 +399,7 @@ class LocoWorlds:
             hook.after_step(self, ids)
 
         view = self.view()
-        absorbing = self.fall_check.check(self.qpos[:, self._z], view.rpy)
+        absorbing = self.fall_check.check(view.base_height, view.rpy)
         if self._fall_geoms is not None:
             absorbing |= self._floor_contacts()
         for termination in self.terminations:

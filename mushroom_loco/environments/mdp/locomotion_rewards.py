@@ -61,7 +61,7 @@ class BodyHeight(RewardTerm):
         self.target, self.reference = target, reference
 
     def __call__(self, ctx: RewardContext) -> np.ndarray:
-        height = ctx.view.qpos[:, ctx.view.layout.base_pos[2]]
+        height = ctx.view.base_height  # above the ground under the base
         target = self.target if self.reference is None else self.reference.base_height[self.reference.scored_frame]
         return (height - target) ** 2
 

@@ -6,7 +6,7 @@ order, optionally with per-term Gaussian noise on live states. The same group ru
 dataset rows (``LocoEnv.obs_from_state``), which is what discriminators are fed.
 
 Terms (``OBSERVATION_TERMS``):
-  base_height          base z in the world (1)
+  base_height          base z above the ground under it (the world z on flat ground) (1)
   base_rpy             roll, pitch, yaw of the base, intrinsic z-y-x (3)
   projected_gravity    gravity direction in the base frame (3)
   joint_pos            hinge positions in spec order (n_joints)
@@ -79,7 +79,7 @@ def observation_term(name: str, size: Callable[[ObsSizes], int]):
 
 @observation_term("base_height", lambda s: 1)
 def base_height(view: StateView) -> np.ndarray:
-    return view.qpos[:, view.idx.z]
+    return view.base_height[:, None]
 
 
 @observation_term("base_rpy", lambda s: 3)

@@ -20,6 +20,7 @@ from mushroom_loco.environments.mdp.initial_state import DatasetStates, DefaultP
 from mushroom_loco.environments.mdp.observation import DEFAULT_PARTS
 from mushroom_loco.environments.mdp.rewards import Reward
 from mushroom_loco.environments.mdp.termination import FallLimits
+from mushroom_loco.environments.mdp.terrain_curriculum import terrain_option
 from mushroom_loco.environments.tasks.a1_reference import imitation_reward_groups, reference_hook
 from mushroom_loco.registry import Registry
 from mushroom_loco.robots import get_robot
@@ -63,6 +64,9 @@ class UnitreeA1(LocoEnv):
         foot_forces (bool, False): append the thesis code's 12 foot-force features to the policy
             observation (49-D; ``foot_forces.ContactForceWindow``); the 37-D thesis observation stays
             available as the group "disc" (what its discriminator and dataset rows see);
+        terrain (str | TerrainConfig | Terrain, None): ground instead of the plane (as ``UnitreeGo2``'s;
+            the fall check's 0.19 m is then a height above the ground under the trunk);
+        terrain_curriculum (bool, True): move the worlds' tiles by the distance they walk;
         **options: ``WorldPieces`` fields (horizon, gamma, n_substeps, timestep, hooks,
             observation_parts, contact_model ("fast" or "thesis": the thesis model's elliptic cone,
             impratio 100, Euler, soft feet), ...).
@@ -93,6 +97,8 @@ class UnitreeA1(LocoEnv):
         fall_limits: FallLimits = THESIS_FALL_LIMITS,
         foot_forces: bool = False,
         reference=None,
+        terrain=None,
+        terrain_curriculum: bool = True,
         **options,
     ) -> WorldPieces:
         robot = get_robot("a1")
@@ -126,6 +132,8 @@ class UnitreeA1(LocoEnv):
             policy = DEFAULT_PARTS + ("foot_forces_window",)
             groups["disc"] = DEFAULT_PARTS
             hooks += (ContactForceWindow(),)
+        ground, terrain_hooks = terrain_option(terrain, terrain_curriculum)
+        hooks += terrain_hooks
         pieces = WorldPieces(
             robot=robot,
             control=make_control(control, robot),
@@ -135,6 +143,7 @@ class UnitreeA1(LocoEnv):
             reward=env_reward,
             observations={"policy": policy, **groups},
             hooks=hooks,
+            terrain=ground,
             task_parts={"task": task, "reference": tracked},
         )
         return pieces.with_options(**options)

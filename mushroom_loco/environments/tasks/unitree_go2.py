@@ -36,6 +36,8 @@ from mushroom_loco.environments.mdp.commands import CommandResampler, VelocityCo
 from mushroom_loco.environments.mdp.control import PDControl
 from mushroom_loco.environments.mdp.initial_state import DefaultPose
 from mushroom_loco.environments.mdp.perturbations import VelocityPush
+from mushroom_loco.environments.mdp.terrain import Terrain, TerrainConfig
+from mushroom_loco.environments.mdp.terrain_curriculum import terrain_option
 from mushroom_loco.environments.mdp.randomization import (
     APEX_RANDOMIZATION,
     ModelRandomizer,
@@ -202,6 +204,10 @@ class UnitreeGo2(LocoEnv):
             ``reference_next_frames`` at the end of the policy and critic observations, the group
             "disc_diff" (``REFERENCE_DIFF_TERMS``) and, unless ``max_pose_error`` is None, the
             pose-error termination; reference tasks only, and not ``gaits``;
+        terrain (str | TerrainConfig | Terrain, None): rough ground, slopes, stairs... instead of the
+            plane (``TERRAIN_PRESETS``: rough, slopes, stairs, mixed); each world on its own tile, moved
+            by a ``TerrainCurriculum`` (``terrain_curriculum=False``: fixed tiles); the critic observes
+            the ``height_scan``, the policy too with ``policy_height_scan``;
         timestep (float, 0.005), n_substeps (int, 4): APEX's 200 Hz physics, 50 Hz policy;
         **options: further ``WorldPieces`` fields (horizon, observation_noise ({group: {term: std}},
             none by default), ...).
@@ -231,6 +237,9 @@ class UnitreeGo2(LocoEnv):
         gait_switch_interval: float | None = None,
         discriminator_features: bool = False,
         tracking: bool | TrackingOptions = False,
+        terrain: str | TerrainConfig | Terrain | None = None,
+        terrain_curriculum: bool = True,
+        policy_height_scan: bool = False,
         timestep: float = 0.005,
         n_substeps: int = 4,
         **options,
@@ -269,9 +278,14 @@ class UnitreeGo2(LocoEnv):
             hooks.append(ModelRandomizer(randomization, redraw="reset"))
         if pushes:
             hooks.append(VelocityPush() if pushes is True else pushes)
+        ground, terrain_hooks = terrain_option(terrain, terrain_curriculum)
+        hooks.extend(terrain_hooks)  # last: it moves the start state the others set onto its tile
         observes_phase = reference is not None and (policy_phase or bool(go2_task.gaits))
         policy = POLICY_TERMS + (("phase_linear",) if observes_phase else ())
         critic = CRITIC_TERMS + (("phase_linear",) if reference is not None else ())
+        if ground is not None:
+            critic += ("height_scan",)
+            policy += ("height_scan",) if policy_height_scan else ()
         groups = {"critic": critic}
         terminations = ()
         if discriminator_features:
@@ -311,6 +325,7 @@ class UnitreeGo2(LocoEnv):
             hooks=tuple(hooks),
             timestep=timestep,
             n_substeps=n_substeps,
+            terrain=ground,
             task_parts={"task": task, "reference": reference, "tracking": tracker},
         )
         return pieces.with_options(**options)

@@ -1,0 +1,101 @@
+"""Worlds on terrain: the height field in the model, heights above the ground under the base, the
+spawn onto each world's tile, the curriculum's promotions and demotions, and the height scan."""
+
+import pickle
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from mushroom_loco.environments import BatchedLocoEnv
+from mushroom_loco.environments.mdp.terrain import TerrainConfig, generate_terrain
+from mushroom_loco.environments.mdp.terrain_curriculum import SCAN_POINTS, TerrainCurriculum
+
+SMALL = TerrainConfig(n_levels=3, tile_size=4.0, resolution=0.05, platform=1.5, seed=1)
+OFF = dict(pushes=False, randomization=None)
+
+
+def curriculum_of(env) -> TerrainCurriculum:
+    return next(h for h in env.core.hooks if isinstance(h, TerrainCurriculum))
+
+
+def test_every_tile_type_spawns_a_standing_go2_on_its_platform():
+    n_types = len(SMALL.types)
+    env = BatchedLocoEnv("UnitreeGo2.trot", 2 * n_types, seed=0, terrain=SMALL, reference_state_init=False, **OFF)
+    curriculum = curriculum_of(env)
+    curriculum.levels[n_types:] = SMALL.n_levels - 1  # the hardest row for the second half
+    env.reset()
+    core, terrain = env.core, env.core.terrain
+    centres = terrain.tile_center(curriculum.levels, curriculum.types)
+    np.testing.assert_allclose(core.qpos[:, :2], centres, atol=1e-9)
+    above = core.view().base_height
+    np.testing.assert_allclose(above, core.robot.default_base_height, atol=1e-6)
+    feet = np.array([[d.site_xpos[core.model.site(s).id] for s in core.robot.feet] for d in core.datas])
+    depth = terrain.height_at(feet[..., :2]) - feet[..., 2]
+    assert depth.max() < 0.03  # the foot spheres (r 0.022) start on the platform, not in it
+    fell = np.zeros(core.n_worlds, dtype=bool)
+    for _ in range(50):
+        fell |= env.step(np.zeros((core.n_worlds, 12)))[2]
+    assert not fell.any()
+    np.testing.assert_allclose(core.view().base_height, 0.27, atol=0.05)  # it stands on its tile
+
+
+def test_the_fall_check_reads_the_ground_under_the_trunk():
+    """On a 20 cm plateau the A1's 0.19 m limit is a height above the plateau: standing is not a
+    fall, lying on it is (at a world z of 0.30 m, which on flat ground would not be one)."""
+    flat = generate_terrain(replace(SMALL, types=("flat",), n_levels=1))
+    plateau = replace(flat, heights=flat.heights + 0.2)
+    env = BatchedLocoEnv("UnitreeA1.straight", 2, seed=0, terrain=plateau)
+    env.reset()
+    core = env.core
+    core.datas[1].qpos[2] = 0.2 + 0.10  # the trunk 10 cm above the plateau
+    core.refresh(np.array([1]))
+    absorbing = env.step(np.zeros((2, 12)))[2]
+    assert not absorbing[0] and absorbing[1]
+    assert core.qpos[1, 2] > 0.19
+
+
+def test_the_curriculum_promotes_far_walkers_and_demotes_short_ones():
+    env = BatchedLocoEnv("UnitreeGo2.trot", 3, seed=0, terrain=SMALL, reference_state_init=False, **OFF)
+    env.reset()
+    curriculum = curriculum_of(env)
+    curriculum.levels[:] = 1
+    half_tile = SMALL.tile_size / 2
+    curriculum.last[:] = curriculum.start + np.array([[half_tile + 0.1, 0.0], [0.5, 0.0], [1.5, 0.0]])
+    curriculum.commanded[:] = [3.0, 3.0, 2.0]  # metres asked for: far, 1/6 of it walked, 3/4 walked
+    env.reset()
+    np.testing.assert_array_equal(curriculum.levels, [2, 0, 1])
+    np.testing.assert_allclose(env.core.qpos[:, :2], env.core.terrain.tile_center(curriculum.levels, curriculum.types))
+    for _ in range(3):
+        env.step(np.zeros((3, 12)))
+    assert (curriculum.commanded > 0).all()  # the trot's command accumulates
+    restored = curriculum_of(pickle.loads(pickle.dumps(env)))
+    np.testing.assert_array_equal(restored.levels, curriculum.levels)
+    np.testing.assert_array_equal(restored.commanded, curriculum.commanded)
+
+
+def test_the_height_scan_sees_a_step_ahead():
+    flat = generate_terrain(replace(SMALL, types=("flat",), n_levels=1))
+    heights = flat.heights.copy()
+    x = flat.origin[0] + flat.resolution * np.arange(heights.shape[1])
+    centre = flat.tile_center(0, 0)
+    heights[:, x > centre[0] + 0.25] += 0.1  # a 10 cm step 25 cm ahead of the spawn point
+    env = BatchedLocoEnv(
+        "UnitreeGo2.trot", 1, seed=0, terrain=replace(flat, heights=heights), reference_state_init=False,
+        policy_height_scan=True, **OFF,
+    )
+    obs, info = env.reset()
+    scan = env.core.observe("critic")[0, -len(SCAN_POINTS):]
+    z = env.core.qpos[0, 2]
+    ahead = SCAN_POINTS[:, 0] > 0.3
+    behind = SCAN_POINTS[:, 0] < 0.2
+    np.testing.assert_allclose(scan[behind], flat.height_at(centre) - z, atol=1e-9)
+    np.testing.assert_allclose(scan[ahead], flat.height_at(centre) + 0.1 - z, atol=1e-9)
+    assert obs.shape[1] == env.observation.dim and env.observation.dim > len(SCAN_POINTS)
+
+
+def test_bad_terrain_options_are_refused():
+    with pytest.raises(ValueError, match="unknown terrain 'lava'"):
+        BatchedLocoEnv("UnitreeGo2.trot", 1, terrain="lava")
+    with pytest.raises(ValueError, match="needs an env with a terrain"):
+        BatchedLocoEnv("UnitreeGo2.trot", 1, hooks=(TerrainCurriculum(),))
