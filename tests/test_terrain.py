@@ -99,3 +99,18 @@ def test_bad_terrain_options_are_refused():
         BatchedLocoEnv("UnitreeGo2.trot", 1, terrain="lava")
     with pytest.raises(ValueError, match="needs an env with a terrain"):
         BatchedLocoEnv("UnitreeGo2.trot", 1, hooks=(TerrainCurriculum(),))
+
+
+def test_an_apex_run_on_terrain_logs_its_levels_and_evaluates_on_fixed_tiles(tmp_path):
+    from mushroom_loco.experiments.apex import evaluation_env_options, experiment
+    from mushroom_loco.experiments.common.runner import read_metrics
+
+    small = dict(n_epochs=1, n_iterations_per_epoch=1, n_envs=2, n_steps_per_env=4, n_eval_envs=1, n_eval_steps=4)
+    experiment(terrain="rough", results_dir=str(tmp_path), **small)
+    (row,) = read_metrics(tmp_path / "0")
+    assert row["terrain_level_mean"] == 0.0 and row["terrain_level_max"] == 0
+    import json
+
+    config = json.loads((tmp_path / "0" / "config.json").read_text())
+    assert evaluation_env_options(config)["terrain"] == "rough"
+    assert evaluation_env_options(config)["terrain_curriculum"] is False

@@ -109,12 +109,18 @@ def evaluation_env_options(config: dict) -> dict:
         options["randomization"] = None
     if "eval_pushes" in config:
         options["pushes"] = bool(config["eval_pushes"])
+    options.update(terrain_evaluation(config.get("terrain", "")))
     if "method" in config:
         method = METHODS.get(config["method"])
         options.update(method_env_options(method))
         if method.reward_weights:
             options["reward_weights"] = method.reward_weights
     return options
+
+
+def terrain_evaluation(terrain: str) -> dict:
+    """The evaluation env's terrain options of a run's ``terrain``: the same grid, tiles fixed."""
+    return {"terrain": terrain, "terrain_curriculum": False} if terrain else {}
 
 
 def experiment(
@@ -133,6 +139,7 @@ def experiment(
     pushes: bool = True,
     eval_pushes: bool = False,
     pd_law: str = "python",
+    terrain: str = "",
     physics_threads: int = 1,
     backend: str = "mujoco",
     device: str = "",
@@ -163,6 +170,9 @@ def experiment(
         pushes: APEX's pushes in training;
         eval_pushes: pushes while evaluating (off: Table 2 measures tracking, not recovery);
         pd_law: python | actuator, where the PD + prior law runs (``UnitreeGo2``);
+        terrain: empty (flat ground) or a terrain preset (rough | slopes | stairs | mixed,
+            ``TERRAIN_PRESETS``): training with the curriculum, evaluation on the same grid with the
+            tiles fixed (every world from level 0);
         physics_threads: threads stepping each batched env's physics;
         backend: mujoco | warp, the physics of the training and evaluation envs (warp: MuJoCo Warp);
         device: the warp backend's device (cuda, cpu; empty: CUDA if there is one);
@@ -181,6 +191,8 @@ def experiment(
     reading = MDP_READINGS.get(mdp)
     if mdp == "v1":  # not recorded: run folders of before the option hold this configuration
         arguments.pop("mdp")
+    if not terrain:  # flat ground: not recorded either
+        arguments.pop("terrain")
     if best_metric == "vel_x_rms" and mdp == "v1":
         raise ValueError("best_metric='vel_x_rms' is measured by the authors' evaluation: pass mdp='authors'")
     hyper, labels = HYPER_PARAMETERS.split(options)
@@ -215,8 +227,8 @@ def experiment(
             n_eval_envs,
             seed,
             physics_threads,
-            train_options={"pushes": pushes},
-            eval_options={"pushes": eval_pushes},
+            train_options={"pushes": pushes, **({"terrain": terrain} if terrain else {})},
+            eval_options={"pushes": eval_pushes, **terrain_evaluation(terrain)},
             **env_options,
             **physics,
         )

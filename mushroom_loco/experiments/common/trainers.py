@@ -127,6 +127,10 @@ class OnPolicyTrainer:
         row["train_episode_length"] = n_samples / max(n_episodes, 1)  # mean length of the episodes that ended
         row["train_steps_per_s"] = n_samples / elapsed
         row.update(episode_reward_sums(self.runner.env.core))
+        levels = self.runner.env.core.hook_state.get("terrain_levels")  # a terrain curriculum's rows
+        if levels is not None:
+            row["terrain_level_mean"] = float(np.mean(levels))
+            row["terrain_level_max"] = int(np.max(levels))
         return row
 
     def evaluate(self) -> dict:
