@@ -97,6 +97,8 @@ def test_the_height_scan_sees_a_step_ahead():
 def test_bad_terrain_options_are_refused():
     with pytest.raises(ValueError, match="unknown terrain 'lava'"):
         BatchedLocoEnv("UnitreeGo2.trot", 1, terrain="lava")
+    with pytest.raises(ValueError, match="does not run on terrain"):
+        BatchedLocoEnv("UnitreeGo2.trot", 1, terrain="rough", tracking=True)
     with pytest.raises(ValueError, match="needs an env with a terrain"):
         BatchedLocoEnv("UnitreeGo2.trot", 1, hooks=(TerrainCurriculum(),))
 
@@ -114,3 +116,24 @@ def test_an_apex_run_on_terrain_logs_its_levels_and_evaluates_on_fixed_tiles(tmp
     config = json.loads((tmp_path / "0" / "config.json").read_text())
     assert evaluation_env_options(config)["terrain"] == "rough"
     assert evaluation_env_options(config)["terrain_curriculum"] is False
+
+
+def test_the_terrain_evaluator_reports_each_tile_a_standing_policy_never_crosses():
+    from mushroom_loco.evaluation.terrain import TerrainEvaluator
+
+    class Still:
+        deterministic = True
+
+        def draw_action(self, obs):
+            return np.zeros((len(obs), 12))
+
+    env = BatchedLocoEnv("UnitreeGo2.trot", 4, seed=0, terrain=SMALL, reference_state_init=False, **OFF)
+    tiles = [("stairs_up", 2), ("rough", 0)]
+    metrics = TerrainEvaluator(env, tiles, n_steps=40)(Still())
+    assert set(metrics) == {"stairs_up@2", "rough@0"}
+    for tile in metrics.values():
+        assert tile["success_rate"] == 0.0 and tile["distance"] < 0.5 and tile["worlds"] == 2
+    curriculum = curriculum_of(env)
+    assert list(curriculum.levels) == [2, 0, 2, 0]
+    with pytest.raises(ValueError, match="no tile"):
+        TerrainEvaluator(env, [("lava", 0)])

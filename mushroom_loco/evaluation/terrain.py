@@ -1,0 +1,88 @@
+"""How a policy fares on each kind of ground: worlds on fixed tiles of a terrain grid (one per
+(type, level) asked for), the deterministic policy walking at its commands, and per tile type and
+level the success rate (walked out of the tile's platform and across ``n_features`` stair steps or
+equivalent distance of the tile, without falling), the distance walked, the fall rate and the
+episode length. The curriculum is switched off: a world stays on the tile it is put on.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from mushroom_loco.environments.mdp.terrain_curriculum import TerrainCurriculum
+
+if TYPE_CHECKING:
+    from mushroom_loco.environments.core.batched import BatchedLocoEnv
+
+
+class TerrainEvaluator:
+    """Per (type, level) metrics of a policy on ``env``'s terrain grid.
+
+    Args:
+        env (BatchedLocoEnv): an env with ``terrain`` (its worlds are dealt over the tiles asked for:
+            world i on ``tiles[i % len(tiles)]``);
+        tiles (list[(type name, level)], None): the tiles to evaluate; None: every type at the
+            hardest level;
+        n_steps (int, 500): control steps per episode;
+        n_features (int, 4): a success walks past the platform's edge plus this many treads
+            (``step_width``; for every tile type, so successes compare across types).
+    """
+
+    def __init__(self, env: BatchedLocoEnv, tiles=None, n_steps: int = 500, n_features: int = 4) -> None:
+        core = env.core
+        if core.terrain is None:
+            raise ValueError("TerrainEvaluator needs an env with a terrain")
+        self.curriculum = next((h for h in core.hooks if isinstance(h, TerrainCurriculum)), None)
+        if self.curriculum is None:
+            raise ValueError("the env's terrain has no TerrainCurriculum hook to place the worlds")
+        config = core.terrain.config
+        if tiles is None:
+            tiles = [(name, config.n_levels - 1) for name in config.types]
+        for name, level in tiles:
+            if name not in config.types or not 0 <= level < config.n_levels:
+                raise ValueError(f"no tile ({name!r}, {level}) in a grid of {config.types} × {config.n_levels} levels")
+        if n_steps < 1 or n_features < 0:
+            raise ValueError(f"need n_steps >= 1 and n_features >= 0, got {n_steps} and {n_features}")
+        self.env, self.tiles, self.n_steps = env, list(tiles), int(n_steps)
+        self.success_distance = config.platform / 2 + n_features * config.step_width
+
+    def __call__(self, agent) -> dict[str, dict[str, float]]:
+        env, core, curriculum = self.env, self.env.core, self.curriculum
+        n = env.n_worlds
+        assigned = [self.tiles[i % len(self.tiles)] for i in range(n)]
+        names = core.terrain.config.types
+        curriculum.curriculum = False
+        curriculum.types[:] = [names.index(name) for name, _ in assigned]
+        curriculum.levels[:] = [level for _, level in assigned]
+        env.set_training_progress(action_prior_weight=0.0)
+        was_deterministic = agent.deterministic
+        agent.deterministic = True
+        obs, _ = env.reset()
+        start = core.qpos[:, :2].copy()
+        alive = np.ones(n, dtype=bool)
+        fell = np.zeros(n, dtype=bool)
+        length = np.zeros(n, dtype=int)
+        farthest = np.zeros(n)
+        for _ in range(self.n_steps):
+            obs, _, absorbing, info = env.step(np.asarray(agent.draw_action(obs)).reshape(n, -1), mask=alive)
+            length += alive
+            farthest = np.where(alive, np.maximum(farthest, np.linalg.norm(core.qpos[:, :2] - start, axis=1)), farthest)
+            fell |= absorbing & alive
+            alive &= ~(absorbing | info["timeout"])
+            if not alive.any():
+                break
+        agent.deterministic = was_deterministic
+        success = (farthest >= self.success_distance) & ~fell
+        metrics = {}
+        for tile in dict.fromkeys(assigned):
+            worlds = np.array([a == tile for a in assigned])
+            metrics[f"{tile[0]}@{tile[1]}"] = {
+                "success_rate": float(success[worlds].mean()),
+                "distance": float(farthest[worlds].mean()),
+                "fall_rate": float(fell[worlds].mean()),
+                "episode_length": float(length[worlds].mean()),
+                "worlds": int(worlds.sum()),
+            }
+        return metrics
