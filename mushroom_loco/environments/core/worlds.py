@@ -284,6 +284,7 @@ class LocoWorlds:
     def __setstate__(self, state: dict) -> None:
         state.setdefault("terminations", ())  # snapshots written before terminations and hook state
         state.setdefault("hook_state", {})
+        state.setdefault("terrain", None)  # snapshots of before terrain: the plane
         self.__dict__.update(state)
         self._restore_clocks()
         if state["models"] is None:
