@@ -137,3 +137,25 @@ def test_the_terrain_evaluator_reports_each_tile_a_standing_policy_never_crosses
     assert list(curriculum.levels) == [2, 0, 2, 0]
     with pytest.raises(ValueError, match="no tile"):
         TerrainEvaluator(env, [("lava", 0)])
+
+
+def test_a_terrain_run_starts_from_a_flat_ground_policy(tmp_path):
+    import torch
+
+    from mushroom_loco.algorithms import BatchedPPO
+    from mushroom_loco.algorithms.checkpoint import CheckpointError
+    from mushroom_loco.experiments.apex import experiment
+
+    small = dict(n_epochs=1, n_iterations_per_epoch=1, n_envs=2, n_steps_per_env=4, n_eval_envs=1, n_eval_steps=4)
+    experiment(results_dir=str(tmp_path / "flat"), **small)
+    flat = tmp_path / "flat" / "0" / "agent_epoch_1.pt"
+    env = BatchedLocoEnv("UnitreeGo2.trot", 1, terrain=SMALL, **OFF, **{"reference_state_init": False, "policy_phase": False})
+    agent = BatchedPPO(env.info, critic_obs_dim=env.observations["critic"].dim, seed=5)
+    agent.start_policy_from(flat)
+    source = BatchedPPO.load(flat).model
+    assert torch.equal(agent.model.actor[0].weight, source.actor[0].weight)
+    assert not torch.equal(agent.model.critics[0][0].weight[:, :5], source.critics[0][0].weight[:, :5])  # fresh
+    phased = BatchedLocoEnv("UnitreeGo2.trot", 1, **OFF)  # one more policy input (the phase)
+    other = BatchedPPO(phased.info, critic_obs_dim=phased.observations["critic"].dim, seed=5)
+    with pytest.raises(CheckpointError, match="does not fit"):
+        other.start_policy_from(flat)

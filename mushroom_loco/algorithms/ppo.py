@@ -388,6 +388,18 @@ class BatchedPPO(Agent):
             },
         )
 
+    def start_policy_from(self, path: str | Path) -> None:
+        """Start from another agent's policy (actor, its observation normalizer, log σ; e.g. a
+        flat-ground policy continued on terrain): critics and optimizer stay fresh. The policy
+        observations must match in size; a mismatch is a CheckpointError naming the shapes."""
+        source = BatchedPPO.load(path).model.state_dict()
+        own = self.model.state_dict()
+        policy = {k: v for k, v in source.items() if k.startswith(POLICY_KEYS)}
+        wrong = [f"{k}: {tuple(v.shape)} here, {tuple(own[k].shape)} wanted" for k, v in policy.items() if own[k].shape != v.shape]
+        if wrong:
+            raise CheckpointError(f"{path}: its policy does not fit this agent ({'; '.join(wrong)})")
+        self.model.load_state_dict(policy, strict=False)
+
     @classmethod
     def load(cls, path: str | Path) -> BatchedPPO:
         """Rebuild a saved agent; call ``init_storage`` before training it further."""

@@ -140,6 +140,7 @@ def experiment(
     eval_pushes: bool = False,
     pd_law: str = "python",
     terrain: str = "",
+    init_policy: str = "",
     physics_threads: int = 1,
     backend: str = "mujoco",
     device: str = "",
@@ -173,6 +174,8 @@ def experiment(
         terrain: empty (flat ground) or a terrain preset (rough | slopes | stairs | mixed,
             ``TERRAIN_PRESETS``): training with the curriculum, evaluation on the same grid with the
             tiles fixed (every world from level 0);
+        init_policy: empty, or an agent file (e.g. a flat-ground run's agent_best.pt) whose policy
+            the run starts from (critics fresh; the policy observation must be the same size);
         physics_threads: threads stepping each batched env's physics;
         backend: mujoco | warp, the physics of the training and evaluation envs (warp: MuJoCo Warp);
         device: the warp backend's device (cuda, cpu; empty: CUDA if there is one);
@@ -193,6 +196,10 @@ def experiment(
         arguments.pop("mdp")
     if not terrain:  # flat ground: not recorded either
         arguments.pop("terrain")
+    if not init_policy:
+        arguments.pop("init_policy")
+    elif not Path(init_policy).is_file():
+        raise FileNotFoundError(f"init_policy {init_policy!r} is no agent file")
     if best_metric == "vel_x_rms" and mdp == "v1":
         raise ValueError("best_metric='vel_x_rms' is measured by the authors' evaluation: pass mdp='authors'")
     hyper, labels = HYPER_PARAMETERS.split(options)
@@ -233,6 +240,8 @@ def experiment(
             **physics,
         )
         agent = BatchedPPO(env.info, config, critic_obs_dim=env.observations["critic"].dim, seed=seed)
+        if init_policy:
+            agent.start_policy_from(init_policy)
         style = style_reward(chosen, disc_config, env, seed) if disc_config else None
         groups = (STYLE_GROUPS if style else REWARD_GROUPS) if chosen.multi_critic else None
         prior = schedule if chosen.prior else None
