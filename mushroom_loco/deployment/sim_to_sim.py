@@ -4,8 +4,9 @@ The policy acts from its ONNX file (onnxruntime, as on a robot); the env is the 
 file's metadata, built once per engine (``backend="mujoco"`` / ``"pybullet"``) with the same
 seed, so both engines start from the same states, see the same commands and observe through the
 same terms; the nominal robot (no domain randomization) and no pushes, unless asked for, so the
-gap is the engines' alone; ``TrackingEvaluator`` measures both (APEX's Table 2 columns: velocity and height RMS,
-episode length, falls). The gap between the two rows is the policy's sim-to-sim gap.
+gap is the engines' alone. ``TrackingEvaluator`` measures both (APEX's Table 2 columns: the
+forward velocity error after 100 start-up steps, the xy velocity and height RMS, episode length,
+falls). The gap between the two rows is the policy's sim-to-sim gap.
 
     python -m mushroom_loco.deployment.sim_to_sim go2_trot.onnx --worlds 8 --steps 500
 """
@@ -47,7 +48,8 @@ def evaluate_in_engines(
         if env.observation.dim != policy.obs_dim:
             raise ValueError(f"{env_name} observes {env.observation.dim} values; the policy expects {policy.obs_dim}")
         try:
-            results[engine] = TrackingEvaluator(env, n_steps)(policy)
+            evaluator = TrackingEvaluator(env, n_steps, forward_metric=True, skip_steps=min(100, n_steps // 2))
+            results[engine] = evaluator(policy)
         finally:
             env.close()
     return results
@@ -66,7 +68,7 @@ def main(argv: list[str] | None = None, prog: str | None = None) -> int:
     if args.worlds < 1 or args.steps < 1:
         parser.error(f"--worlds and --steps must be >= 1, got {args.worlds} and {args.steps}")
     results = evaluate_in_engines(args.policy, args.worlds, args.steps, args.seed)
-    keys = ("vel_rms", "height_rms", "episode_length", "fall_rate", "forward_speed", "command_speed")
+    keys = ("vel_x_rms", "vel_rms", "height_rms", "episode_length", "fall_rate", "forward_speed", "command_speed")
     print(f"{'engine':<10}" + "".join(f"{k:>15}" for k in keys))
     for engine, metrics in results.items():
         print(f"{engine:<10}" + "".join(f"{metrics[k]:>15.4f}" for k in keys))

@@ -84,13 +84,13 @@ def sim_to_sim_table(engines: dict) -> str:
     lines = [
         "## Sim-to-sim: the best agents from their ONNX files (8 worlds × 500 steps, nominal robot, pushes off)",
         "",
-        "| run | engine | vel_rms | height_rms | episode length | fall rate |",
-        "|---|---|---|---|---|---|",
+        "| run | engine | vel_x_rms | vel_rms | height_rms | episode length | fall rate |",
+        "|---|---|---|---|---|---|---|",
     ]
     for label, results in engines.items():
         for engine, m in results.items():
             lines.append(
-                f"| {label} | {engine} | {m['vel_rms']:.3f} | {m['height_rms']:.3f} | "
+                f"| {label} | {engine} | {m['vel_x_rms']:.3f} | {m['vel_rms']:.3f} | {m['height_rms']:.3f} | "
                 f"{m['episode_length']:.0f} | {m['fall_rate']:.2f} |"
             )
     return "\n".join(lines) + "\n"
