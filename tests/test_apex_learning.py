@@ -1,10 +1,10 @@
 """APEX study learning runs on the Go2 trot (``slow``): what our measurements support.
 
-The issue asked for "APEX reaches a velocity RMS error that motion imitation does not reach at the
-same budget". On this machine's budgets the opposite holds (docs/results/apex_go2: at 6.1 M samples
-motion imitation tracks better), so these tests assert what was measured instead: the prior's
-scaffolding (long training episodes from the first iteration, where motion imitation falls within a
-second) and that the shared agent learns to track the command.
+Under our first reading of the authors' MDP (``mdp="v1"``: RSI with the clip's moving state, the
+phase observed) motion imitation tracks better than APEX (docs/results/apex_go2: at 6.1 M samples);
+the first two tests assert what was measured there (the prior's scaffolding: long training episodes
+from the first iteration; the shared agent learns to track). Under the authors' reading
+(``mdp="authors"``, docs/apex_mdp.md) the paper's ordering holds: the last test.
 """
 
 import pytest
@@ -44,3 +44,24 @@ def test_motion_imitation_learns_to_track_the_trot_command(tmp_path):
         **SCHEDULE,
     )
     assert row["vel_rms"] < 0.5 and row["episode_length"] > 400
+
+
+@pytest.mark.slow
+def test_under_the_authors_reading_apex_walks_where_motion_imitation_stands(tmp_path):
+    """The paper's Table 2 ordering (``mdp="authors"``, trot, 3.1 M samples: ~27 min per run on two
+    busy cores). Measured, seed 0: APEX's best forward error 0.116 m/s (epoch 29; the paper 0.088),
+    motion imitation 1.500 (it stands, as the paper's baseline does)."""
+    rows = {
+        method: experiment(
+            env_name="UnitreeGo2.trot",
+            method=method,
+            mdp="authors",
+            best_metric="vel_x_rms",
+            n_epochs=30,
+            results_dir=str(tmp_path / method),
+            **SCHEDULE,
+        )
+        for method in ("apex", "motion_imitation")
+    }
+    assert rows["apex"]["vel_x_rms"] < 0.4
+    assert rows["motion_imitation"]["vel_x_rms"] > 1.2
