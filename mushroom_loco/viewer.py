@@ -195,8 +195,11 @@ class GoalKeys:
 
 def load_agent(path: str | Path):
     """An agent from a checkpoint: ``BatchedPPO`` (``.pt``, the APEX study) or a GAIL-family agent
-    (``.msh``, the thesis study; its class is read from the file)."""
-    path = Path(path)
+    (``.msh``, the thesis study; its class is read from the file), checked against what its run
+    folder recorded of it (``verify_agent_file``)."""
+    from mushroom_loco.experiments.common.checkpoints import verify_agent_file
+
+    path = verify_agent_file(path)
     if path.suffix == ".pt":
         from mushroom_loco.algorithms import BatchedPPO
 

@@ -60,6 +60,8 @@ def test_two_epoch_run_writes_metrics_checkpoints_and_done(expert_path, tmp_path
         "config.json",
         "metrics.csv",
         "state.json",
+        "checkpoint.json",
+        "resume_epoch_2.pkl",
         "agent_epoch_1.msh",
         "agent_epoch_2.msh",
         "agent_best.msh",
@@ -288,7 +290,8 @@ def test_single_world_run_extended_after_a_checkpoint_equals_the_longer_run(expe
     one_world = {**TINY, "n_envs": 1, "n_eval_episodes": 1}
     common = dict(dataset_path=str(expert_path), checkpoint_every=1, seed=0, **one_world)
     experiment(n_epochs=2, results_dir=str(tmp_path / "extended"), **common)
-    assert (tmp_path / "extended" / "0" / "resume.pkl").exists()
+    assert (tmp_path / "extended" / "0" / "resume_epoch_2.pkl").exists()
+    assert (tmp_path / "extended" / "0" / "checkpoint.json").exists()
     (tmp_path / "extended" / "0" / "done").unlink()
     experiment(n_epochs=3, results_dir=str(tmp_path / "extended"), **common)
     experiment(n_epochs=3, results_dir=str(tmp_path / "whole"), **common)

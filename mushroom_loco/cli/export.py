@@ -27,10 +27,11 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
 def main(argv: list[str], prog: str) -> int:
     args = build_parser(prog).parse_args(argv)
     from mushroom_loco.deployment.sources import resolve_policy
+    from mushroom_loco.experiments.common.checkpoints import CheckpointDamaged
 
     try:
         source = resolve_policy(args.source)
-    except (FileNotFoundError, ValueError) as err:
+    except (FileNotFoundError, ValueError, CheckpointDamaged) as err:
         raise CommandError(str(err)) from None
     if args.zoo:
         from mushroom_loco.zoo.export import export as export_to_zoo

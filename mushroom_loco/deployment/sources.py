@@ -19,8 +19,10 @@ class PolicySource:
 
 
 def _from_run_folder(folder: Path, agent_path: Path) -> PolicySource:
+    from mushroom_loco.experiments.common.checkpoints import verify_agent_file
     from mushroom_loco.experiments.evaluation_envs import evaluation_env_options
 
+    verify_agent_file(agent_path)
     config_path = folder / "config.json"
     if not config_path.is_file():
         return PolicySource(agent_path, label=agent_path.stem)

@@ -58,7 +58,9 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
     config = json.loads((run_dir / "config.json").read_text())
     best = json.loads((run_dir / "best.json").read_text())
     env_name = config["env_name"]
-    agent = BatchedPPO.load(run_dir / "agent_best.pt")
+    from mushroom_loco.experiments.common.checkpoints import verify_agent_file
+
+    agent = BatchedPPO.load(verify_agent_file(run_dir / "agent_best.pt"))
     POLICY_DIR.mkdir(parents=True, exist_ok=True)
     agent.save(POLICY_DIR / f"{name}.pt", policy_only=True)
     card = {

@@ -7,14 +7,18 @@ columns, at least ``env_steps``), ``evaluate() -> dict`` (evaluation columns), `
 the attribute ``agent_suffix`` (".msh", ".pt"), and optionally ``checkpoint_summary() -> dict``
 (readable facts for ``state.json``, e.g. the training progress). The runner pickles the whole trainer (agent,
 optimizers, envs with every world's MuJoCo state and generators) together with the global numpy,
-torch and Python generators into ``resume.pkl`` at every checkpoint; a run killed at any moment and
-started again continues from there and writes the same metrics as an uninterrupted run (all
-columns but time measurements). ``resume.pkl`` is pickle: load only folders you wrote.
+torch and Python generators and the metrics rows so far into ``resume_epoch_<E>.pkl`` at every
+checkpoint, then ``checkpoint.json`` names that file and the agent file with their sizes and hashes
+(``checkpoints``: one atomic unit, verified at resume, the previous checkpoint kept to fall back
+to). A run killed at any moment and started again continues from the last intact checkpoint and
+writes the same metrics as an uninterrupted run (all columns but time measurements). The resume
+files are pickle: load only folders you wrote.
 
 Folder ``<results_dir>/<seed>/``: ``config.json``, ``metrics.csv`` (one row per epoch),
 ``tensorboard/``, ``agent_epoch_<E><suffix>`` every ``checkpoint_every`` epochs and at the last,
-``agent_best<suffix>`` + ``best.json`` ({epoch, metric, value}), ``state.json`` (the last
-checkpoint), ``resume.pkl`` and ``done``.
+``agent_best<suffix>`` + ``best.json`` ({epoch, metric, value, sha256 of the agent file}),
+``state.json`` (the last checkpoint, readable), ``resume_epoch_<E>.pkl`` (the last two),
+``checkpoint.json`` and ``done``. Folders of before the manifest (``resume.pkl``) resume too.
 """
 
 import csv
@@ -29,6 +33,12 @@ from typing import Protocol
 import numpy as np
 import torch
 
+from mushroom_loco.experiments.common.checkpoints import (
+    file_record,
+    load_checkpoint,
+    text_sha256,
+    write_checkpoint,
+)
 from mushroom_loco.utils.files import atomic_path
 
 INTEGER_COLUMNS = ("epoch", "env_steps")
@@ -105,12 +115,37 @@ class ExperimentRunner:
         return trainer
 
     def prepare(self) -> None:
-        """Create the folder and write ``config.json`` (after the checks, before any work)."""
+        """Create the folder and write ``config.json`` (after the checks, before any work); remove
+        the temporary files a killed write left (``.<name>.tmp<pid>.<suffix>``)."""
         self.run_dir.mkdir(parents=True, exist_ok=True)
+        for stale in self.run_dir.glob(".*.tmp*"):
+            if stale.is_file():
+                stale.unlink(missing_ok=True)
         write_json(self.run_dir / "config.json", self.config)
 
+    @property
+    def identity(self) -> dict:
+        """What ties a checkpoint to this run: the configuration (less what a rerun may change)."""
+        fixed = {k: v for k, v in self.config.items() if k not in self.resumable_keys}
+        return {"config_sha256": text_sha256(json.dumps(fixed, sort_keys=True, default=str))}
+
     def resume(self):
-        """The trainer of the last checkpoint, with the global generators as they were then, or None."""
+        """The trainer of the last intact checkpoint, with the global generators as they were then,
+        or None; a damaged newest checkpoint falls back to the previous one (said on stdout)."""
+        snapshot, passed_over = load_checkpoint(self.run_dir, self.identity)
+        if snapshot is not None:
+            for reason in passed_over:
+                print(f"passing over a damaged checkpoint: {reason}")
+            set_global_rng_state(snapshot["rng"])
+            self._resumed = snapshot
+            write_metrics(self.run_dir, snapshot["rows"])  # heals a deleted, cut or damaged metrics.csv
+            write_json(self.run_dir / "state.json", snapshot["state"])
+            print(f"resuming {self.run_dir} after epoch {snapshot['epoch']}")
+            return snapshot["trainer"]
+        return self._resume_legacy()
+
+    def _resume_legacy(self):
+        """Folders of before the manifest: ``resume.pkl`` beside ``state.json``."""
         path = self.run_dir / RESUME_FILE
         state = read_json(self.run_dir / "state.json")
         if state is None or state["epoch"] == 0 or not path.exists():
@@ -125,8 +160,17 @@ class ExperimentRunner:
 
     def run(self, trainer: Trainer, log: Callable[[dict], str] | None = None) -> dict:
         """Epochs from the last checkpoint to ``n_epochs``; returns the last row."""
-        state = read_json(self.run_dir / "state.json") or {"epoch": 0, "env_steps": 0, "wall_time": 0.0}
-        rows = read_metrics(self.run_dir)[: state["epoch"]]
+        resumed = getattr(self, "_resumed", None)
+        if resumed is not None:
+            state, rows = dict(resumed["state"]), list(resumed["rows"])
+        else:
+            state = read_json(self.run_dir / "state.json") or {"epoch": 0, "env_steps": 0, "wall_time": 0.0}
+            rows = read_metrics(self.run_dir)[: state["epoch"]]
+            if len(rows) < state["epoch"]:
+                raise RuntimeError(
+                    f"{self.run_dir / 'metrics.csv'} has {len(rows)} rows, the checkpoint of state.json is of "
+                    f"epoch {state['epoch']}: a resume would leave a gap; restore metrics.csv"
+                )
         writer = _tensorboard(self.run_dir, purge_step=state["env_steps"] if rows else None)
         row: dict = rows[-1] if rows else {}
         for epoch in range(state["epoch"] + 1, self.n_epochs + 1):
@@ -144,7 +188,7 @@ class ExperimentRunner:
             writer.flush()
             self._update_best(trainer, epoch, row)
             if epoch % self.checkpoint_every == 0 or epoch == self.n_epochs:
-                self._checkpoint(trainer, epoch, state)
+                self._checkpoint(trainer, epoch, state, rows)
             print(f"[{self.run_dir}] epoch {epoch}: " + (log(row) if log else _default_log(row)))
         writer.close()
         (self.run_dir / "done").write_text(time.strftime("%Y-%m-%d %H:%M:%S"))
@@ -160,20 +204,29 @@ class ExperimentRunner:
             or best.get("metric") != self.best_metric
             or (value > best["value"] if self.best_mode == "max" else value < best["value"])
         ):
-            trainer.save_agent(self.run_dir / f"agent_best{trainer.agent_suffix}")
-            write_json(
-                self.run_dir / "best.json", {"epoch": epoch, "metric": self.best_metric, "value": value}
-            )
+            agent = self.run_dir / f"agent_best{trainer.agent_suffix}"
+            trainer.save_agent(agent)
+            record = {"epoch": epoch, "metric": self.best_metric, "value": value, **file_record(agent)}
+            write_json(self.run_dir / "best.json", record)
 
-    def _checkpoint(self, trainer: Trainer, epoch: int, state: dict) -> None:
-        trainer.save_agent(self.run_dir / f"agent_epoch_{epoch}{trainer.agent_suffix}")
-        with atomic_path(self.run_dir / RESUME_FILE) as tmp, tmp.open("wb") as f:
-            pickle.dump({"epoch": epoch, "trainer": trainer, "rng": global_rng_state()}, f, protocol=5)
+    def _checkpoint(self, trainer: Trainer, epoch: int, state: dict, rows: list[dict]) -> None:
+        """Agent file, resume file, manifest (the commit), then the readable ``state.json``."""
+        agent = self.run_dir / f"agent_epoch_{epoch}{trainer.agent_suffix}"
+        trainer.save_agent(agent)
         state["epoch"] = epoch
         summary = getattr(trainer, "checkpoint_summary", None)  # readable extras, e.g. training progress
         if summary is not None:
             state.update(summary())
+        snapshot = {
+            "epoch": epoch,
+            "trainer": trainer,
+            "rng": global_rng_state(),
+            "state": dict(state),
+            "rows": list(rows[:epoch]),
+        }
+        write_checkpoint(self.run_dir, epoch, self.identity, snapshot, agent)
         write_json(self.run_dir / "state.json", state)
+        (self.run_dir / RESUME_FILE).unlink(missing_ok=True)  # a legacy run's file, now superseded
 
 
 def _default_log(row: dict) -> str:
