@@ -154,3 +154,11 @@ def test_a_damaged_agent_file_is_named_where_it_is_loaded(whole, tmp_path, capsy
     (run / "agent_epoch_4.pt").write_bytes((run / "agent_epoch_4.pt").read_bytes()[:-10])
     with pytest.raises(CheckpointDamaged, match="agent_epoch_4.pt has"):
         load_agent(run / "agent_epoch_4.pt")
+
+
+def test_a_refused_run_leaves_nothing_its_corrected_command_trips_on(tmp_path):
+    with pytest.raises(ValueError):
+        experiment(results_dir=str(tmp_path), seed=0, **{**TINY, "env_name": "UnitreeGo2.lava"})
+    assert not (tmp_path / "0").exists()
+    experiment(results_dir=str(tmp_path), seed=0, **{**TINY, "n_epochs": 1})  # the corrected command runs
+    assert (tmp_path / "0" / "done").exists()

@@ -123,6 +123,17 @@ class ExperimentRunner:
                 stale.unlink(missing_ok=True)
         write_json(self.run_dir / "config.json", self.config)
 
+    def discard_fresh(self) -> None:
+        """Undo ``prepare`` of a run that never trained (its trainer could not be built): a
+        corrected command must not find a configuration it would be refused against."""
+        if (self.run_dir / "metrics.csv").exists() or any(self.run_dir.glob("resume*.pkl")):
+            return
+        (self.run_dir / "config.json").unlink(missing_ok=True)
+        try:
+            self.run_dir.rmdir()  # only if nothing else is in it
+        except OSError:
+            pass
+
     @property
     def identity(self) -> dict:
         """What ties a checkpoint to this run: the configuration (less what a rerun may change)."""

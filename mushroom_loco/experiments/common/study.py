@@ -94,7 +94,11 @@ def run_study(
         return runner.finished()
     trainer = runner.begin(arguments["seed"], arguments["torch_threads"])
     if trainer is None:
-        trainer = build_trainer(runner.run_dir)
+        try:
+            trainer = build_trainer(runner.run_dir)
+        except BaseException:
+            runner.discard_fresh()  # a refused run leaves nothing its corrected command trips on
+            raise
     return runner.run(trainer, log=log)
 
 
