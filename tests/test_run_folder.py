@@ -162,3 +162,15 @@ def test_a_refused_run_leaves_nothing_its_corrected_command_trips_on(tmp_path):
     assert not (tmp_path / "0").exists()
     experiment(results_dir=str(tmp_path), seed=0, **{**TINY, "n_epochs": 1})  # the corrected command runs
     assert (tmp_path / "0" / "done").exists()
+
+
+@pytest.mark.parametrize("typo, meant", [("n_epocs", "n_epochs"), ("seeed", "seed"), ("ppo_lrr", "ppo_lr")])
+def test_typos_of_options_are_refused_with_the_name_meant(tmp_path, typo, meant):
+    with pytest.raises(TypeError, match=f"did you mean '{meant}'"):
+        experiment(results_dir=str(tmp_path), **{**TINY, typo: 1})
+    assert not (tmp_path / "0").exists()
+
+
+def test_labels_of_the_launchers_still_pass(tmp_path):
+    row = experiment(results_dir=str(tmp_path), **{**TINY, "n_epochs": 1, "gait": "trot", "grid": "table2"})
+    assert "vel_rms" in row

@@ -13,6 +13,7 @@ samples, then evaluates the deterministic policy with the prior off (``TrackingE
 ``ExperimentRunner`` run (``agent_*.pt`` load with ``BatchedPPO.load``, weights_only).
 """
 
+import inspect
 from dataclasses import replace
 from pathlib import Path
 
@@ -202,7 +203,7 @@ def experiment(
         raise FileNotFoundError(f"init_policy {init_policy!r} is no agent file")
     if best_metric == "vel_x_rms" and mdp == "v1":
         raise ValueError("best_metric='vel_x_rms' is measured by the authors' evaluation: pass mdp='authors'")
-    hyper, labels = HYPER_PARAMETERS.split(options)
+    hyper, labels = HYPER_PARAMETERS.split(options, known=inspect.signature(experiment).parameters)
     chosen = METHODS.get(method)
     check_counts(
         n_iterations_per_epoch=n_iterations_per_epoch,

@@ -13,6 +13,7 @@ dataset starts: R, episode length, forward speed, touchdowns per foot, trunk hei
 every ``ExperimentRunner`` run (``agent_*.pt`` load with ``BatchedPPO.load``, weights_only).
 """
 
+import inspect
 from dataclasses import replace
 from pathlib import Path
 
@@ -145,7 +146,7 @@ def experiment(
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
     physics = physics_options(arguments)
-    hyper, labels = HYPER_PARAMETERS.split(options)
+    hyper, labels = HYPER_PARAMETERS.split(options, known=inspect.signature(experiment).parameters)
     _check_options(algorithm, style_scale, disc_frames, bc_epochs, air_time_reward, task_reward)
     check_counts(
         n_epochs=n_epochs,

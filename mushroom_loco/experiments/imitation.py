@@ -11,6 +11,7 @@ see ``best.json``), ``state.json`` and ``resume.pkl`` (where and how to resume e
 (``ExperimentRunner``).
 """
 
+import inspect
 from functools import partial
 from pathlib import Path
 
@@ -152,7 +153,7 @@ def experiment(
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
     physics = physics_options(arguments)
-    hyper, labels = HYPER_PARAMETERS.split(options)
+    hyper, labels = HYPER_PARAMETERS.split(options, known=inspect.signature(experiment).parameters)
     policy_config, disc_config = (HYPER_PARAMETERS.config(prefix, hyper) for prefix in ("policy_", "disc_"))
     algo = ALGORITHMS.get(algorithm)
     disc_config = preset_with_changes(algo.preset, disc_config)

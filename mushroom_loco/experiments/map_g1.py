@@ -13,6 +13,7 @@ and end-effector errors). When the run is done it is evaluated once more under t
 """
 
 import json
+import inspect
 from dataclasses import replace
 from pathlib import Path
 
@@ -175,7 +176,7 @@ def experiment(
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
     physics = physics_options(arguments)
-    hyper, labels = HYPER_PARAMETERS.split(options)
+    hyper, labels = HYPER_PARAMETERS.split(options, known=inspect.signature(experiment).parameters)
     chosen = METHODS.get(method)
     check_counts(
         n_iterations_per_epoch=n_iterations_per_epoch,

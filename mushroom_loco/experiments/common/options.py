@@ -3,9 +3,15 @@ arguments ``<prefix><field>`` of an experiment function (tuples as comma-separat
 ``policy_actor_hidden="512,256"``), typed so that experiment_launcher's argparse reads them."""
 
 import dataclasses
+import difflib
 import inspect
 import typing
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
+
+
+# how alike a label must be to an option's name to count as its typo (difflib's ratio: 2·matches /
+# total length; "seeed" ~ "seed" 0.89, "n_epocs" ~ "n_epochs" 0.93, the launchers' "gait" ~ nothing)
+TYPO_CUTOFF = 0.8
 
 
 class HyperParameters:
@@ -51,11 +57,13 @@ class HyperParameters:
                 texts[prefix + field.name] = text
         return texts
 
-    def split(self, options: dict) -> tuple[dict, dict]:
+    def split(self, options: dict, known: Iterable[str] = ()) -> tuple[dict, dict]:
         """(every hyper-parameter, given or else its default; the labels) from an experiment's options.
 
         A keyword with a hyper-parameter prefix, or named like a config field without its prefix
-        (``actor_hidden`` for ``policy_actor_hidden``), is a typo, not a label.
+        (``actor_hidden`` for ``policy_actor_hidden``), is a typo, not a label; so is one spelled
+        nearly like an option (``known``: the experiment's own, or a hyper-parameter): ``n_epocs``
+        would otherwise be recorded as a label while the run goes on with the default.
         """
         defaults = {p.name: p.default for p in self.parameters}
         fields = {f.name for config in self.configs.values() for f in dataclasses.fields(config)}
@@ -63,7 +71,17 @@ class HyperParameters:
             k for k in options if k not in defaults and (k.startswith(tuple(self.configs)) or k in fields)
         ]
         if typos:
-            raise TypeError(f"unknown hyper-parameters {typos}; expected one of: {', '.join(defaults)}")
+            close = difflib.get_close_matches(typos[0], list(defaults), n=1, cutoff=0.0)
+            raise TypeError(
+                f"unknown hyper-parameters {typos}; did you mean {close[0]!r}? Expected one of: {', '.join(defaults)}"
+            )
+        names = [*known, *defaults]
+        for key in options:
+            if key in defaults or key in names:
+                continue
+            close = difflib.get_close_matches(key, names, n=1, cutoff=TYPO_CUTOFF)
+            if close:
+                raise TypeError(f"unknown option {key!r}: did you mean {close[0]!r}? (an option, not a label)")
         hyper = {name: options.get(name, default) for name, default in defaults.items()}
         return hyper, {k: v for k, v in options.items() if k not in defaults}
 
