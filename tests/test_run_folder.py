@@ -174,3 +174,25 @@ def test_typos_of_options_are_refused_with_the_name_meant(tmp_path, typo, meant)
 def test_labels_of_the_launchers_still_pass(tmp_path):
     row = experiment(results_dir=str(tmp_path), **{**TINY, "n_epochs": 1, "gait": "trot", "grid": "table2"})
     assert "vel_rms" in row
+
+
+@pytest.mark.parametrize(
+    "argv, option",
+    [
+        (["play", "go2_trot", "--steps", "0"], "--steps"),
+        (["play", "go2_trot", "--steps", "-5"], "--steps"),
+        (["play", "go2_trot", "--width", "0"], "--width"),
+        (["generate", "--out", "x.npz", "--speed", "-1"], "--speed"),
+        (["generate", "--out", "x.npz", "--samples", "1000000000000"], "--samples"),
+        (["generate", "--out", "x.npz", "--record-rate", "0"], "--record-rate"),
+        (["generate", "--out", "x.npz", "--workers", "nan"], "--workers"),
+    ],
+)
+def test_bad_cli_numbers_are_refused_where_they_are_parsed(argv, option, capsys):
+    from mushroom_loco.cli.main import main as cli
+
+    with pytest.raises(SystemExit) as exit_:
+        cli(argv)
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert f"argument {option}" in err and "expected" in err and "Traceback" not in err

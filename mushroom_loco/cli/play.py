@@ -14,6 +14,9 @@ import os
 from pathlib import Path
 
 from mushroom_loco.cli.common import CommandError, HelpFormatter, has_display, parse_key_values
+from mushroom_loco.utils.command_line import bounded, positive_int
+
+FRAME_SIZE = bounded(int, 16, 4096)  # pixels of a video frame side
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:
@@ -35,7 +38,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         help="write this MP4 instead of opening the viewer (bare --video: play.mp4, also without a display)",
     )
     parser.add_argument(
-        "--steps", type=int, help="control steps to run (default: viewer until closed, video 500)"
+        "--steps", type=positive_int, help="control steps to run (default: viewer until closed, video 500)"
     )
     parser.add_argument(
         "--seed", type=int, default=0, help="seed of the env (start states, goals, randomization)"
@@ -49,8 +52,8 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
         type=_floats,
         help="goal vector held throughout, comma-separated in the env's goal layout (see 'envs NAME')",
     )
-    parser.add_argument("--width", type=int, default=640, help="video frame width in pixels")
-    parser.add_argument("--height", type=int, default=360, help="video frame height in pixels")
+    parser.add_argument("--width", type=FRAME_SIZE, default=640, help="video frame width in pixels")
+    parser.add_argument("--height", type=FRAME_SIZE, default=360, help="video frame height in pixels")
     parser.add_argument(
         "--env-option",
         action="append",

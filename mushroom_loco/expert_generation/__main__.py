@@ -24,10 +24,19 @@ from mushroom_loco.registry import UnknownNameError
 from mushroom_loco.robots import ROBOTS
 
 
+MAX_SAMPLES = 10_000_000  # per trajectory: 5.5 h of walking at 500 Hz, ~1 GB of arrays; more is a typo
+
+
 def parse_args(
     argv: list[str] | None, prog: str | None = None
 ) -> tuple[argparse.Namespace, GenerationConfig]:
-    from mushroom_loco.utils.command_line import HelpFormatter  # each option's default on its help line
+    from mushroom_loco.utils.command_line import (  # each option's default on its help line
+        HelpFormatter,
+        bounded,
+        nonnegative_float,
+        positive_float,
+        positive_int,
+    )
 
     parser = argparse.ArgumentParser(prog=prog, description=__doc__, formatter_class=HelpFormatter)
     parser.add_argument("--out", type=Path, required=True, help="dataset file (.npz) to write")
@@ -47,24 +56,24 @@ def parse_args(
         help="world directions in degrees (default the 8 compass directions)",
     )
     parser.add_argument(
-        "--speed", type=float, default=None, help="m/s (default: --speed-fraction of the ellipse)"
+        "--speed", type=nonnegative_float, default=None, help="m/s (default: --speed-fraction of the ellipse)"
     )
     parser.add_argument(
         "--speed-fraction",
-        type=float,
+        type=bounded(float, 0.0, 1.0, low_open=True),
         default=THESIS_SPEED_FRACTION,
         help="walking speed as a fraction of the robot's speed ellipse in each direction",
     )
     parser.add_argument(
-        "--noise-seeds", type=int, default=3, help="trajectories per direction; seed 0 noise-free"
+        "--noise-seeds", type=positive_int, default=3, help="trajectories per direction; seed 0 noise-free"
     )
-    parser.add_argument("--noise-std", type=float, default=0.02, help="torque noise std / torque limit")
+    parser.add_argument("--noise-std", type=nonnegative_float, default=0.02, help="torque noise std / torque limit")
     parser.add_argument(
-        "--samples", type=int, default=50_000, help="samples per trajectory at the record rate"
+        "--samples", type=bounded(int, 2, MAX_SAMPLES), default=50_000, help="samples per trajectory at the record rate"
     )
-    parser.add_argument("--record-rate", type=float, default=500.0, help="Hz at which samples are recorded")
+    parser.add_argument("--record-rate", type=positive_float, default=500.0, help="Hz at which samples are recorded")
     parser.add_argument(
-        "--env-rate", type=float, default=100.0, help="resample to this rate; 0 keeps the record rate"
+        "--env-rate", type=nonnegative_float, default=100.0, help="resample to this rate; 0 keeps the record rate"
     )
     parser.add_argument(
         "--yaw-augmentation", type=float, nargs="*", default=(), help="extra yaw copies (degrees)"
@@ -73,11 +82,11 @@ def parse_args(
         "--random-start-yaw", action="store_true", help="start each trajectory at a random heading"
     )
     parser.add_argument(
-        "--physics-dt", type=float, default=None, help="s (default: the robot's expert settings)"
+        "--physics-dt", type=positive_float, default=None, help="s (default: the robot's expert settings)"
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the noise (one seed, one dataset)")
+    parser.add_argument("--seed", type=bounded(int, 0), default=0, help="seed of the noise (one seed, one dataset)")
     parser.add_argument(
-        "--workers", type=int, default=1, help="processes for the trajectories (same dataset for any)"
+        "--workers", type=positive_int, default=1, help="processes for the trajectories (same dataset for any)"
     )
     parser.add_argument("--quiet", action="store_true", help="no progress output")
     args = parser.parse_args(argv)
