@@ -35,7 +35,9 @@ def main(argv: list[str] | None = None) -> dict:
     args = parser.parse_args(argv)
     envs = {
         "flat": BatchedLocoEnv("UnitreeGo2.trot", args.worlds, seed=0, n_threads=1, **OPTIONS),
-        "mixed terrain": BatchedLocoEnv("UnitreeGo2.trot", args.worlds, seed=0, n_threads=1, terrain="mixed", **OPTIONS),
+        "mixed terrain": BatchedLocoEnv(
+            "UnitreeGo2.trot", args.worlds, seed=0, n_threads=1, terrain="mixed", **OPTIONS
+        ),
     }
     actions = np.random.default_rng(0).uniform(-0.3, 0.3, (args.steps, args.worlds, 12))
     times = {name: [] for name in envs}

@@ -38,7 +38,12 @@ def load_launcher():
         (
             "table2",
             12,
-            ["--env_name UnitreeGo2.canter", "gait___pace/method___single_critic", "--gait pronk", "--best_metric vel_x_rms"],
+            [
+                "--env_name UnitreeGo2.canter",
+                "gait___pace/method___single_critic",
+                "--gait pronk",
+                "--best_metric vel_x_rms",
+            ],
         ),
         ("table2_v1", 12, ["--mdp v1", "gait___trot/method___motion_imitation"]),
         ("schedules", 3, ["gait___trot/prior_kind___discrete/method___apex", "--prior_kind cosine"]),

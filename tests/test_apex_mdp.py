@@ -28,7 +28,9 @@ def test_the_authors_reading_starts_standing_and_hides_the_phase_from_the_actor(
 
 def test_rewards_compare_with_the_frame_the_prior_pulled_towards():
     envs = {
-        frame: BatchedLocoEnv("UnitreeGo2.trot", 2, seed=0, **OFF, reference_state_init=False, reward_frame=frame)
+        frame: BatchedLocoEnv(
+            "UnitreeGo2.trot", 2, seed=0, **OFF, reference_state_init=False, reward_frame=frame
+        )
         for frame in ("next", "prior")
     }
     for env in envs.values():
@@ -36,7 +38,9 @@ def test_rewards_compare_with_the_frame_the_prior_pulled_towards():
     for _ in range(3):
         out = {frame: env.step(np.zeros((2, 12))) for frame, env in envs.items()}
     np.testing.assert_array_equal(envs["next"].core.qpos, envs["prior"].core.qpos)  # same dynamics
-    assert (envs["prior"].reference.scored_frame == 2).all() and (envs["next"].reference.scored_frame == 3).all()
+    assert (envs["prior"].reference.scored_frame == 2).all() and (
+        envs["next"].reference.scored_frame == 3
+    ).all()
     reward = {frame: info["reward_imitation_joint_angles"] for frame, (_, _, _, info) in out.items()}
     assert not np.allclose(reward["next"], reward["prior"])
 
@@ -68,11 +72,15 @@ def test_the_forward_metric_counts_forward_velocity_after_the_skipped_steps():
 
 
 def test_v1_is_not_recorded_so_runs_of_before_the_option_resume(tmp_path):
-    small = dict(n_epochs=1, n_iterations_per_epoch=1, n_envs=2, n_steps_per_env=4, n_eval_envs=1, n_eval_steps=4)
+    small = dict(
+        n_epochs=1, n_iterations_per_epoch=1, n_envs=2, n_steps_per_env=4, n_eval_envs=1, n_eval_steps=4
+    )
     experiment(mdp="v1", results_dir=str(tmp_path / "v1"), **small)
     config = json.loads((tmp_path / "v1" / "0" / "config.json").read_text())
     assert "mdp" not in config
-    assert evaluation_env_options(config)["pd_law"] == "python" and "policy_phase" not in evaluation_env_options(config)
+    assert evaluation_env_options(config)[
+        "pd_law"
+    ] == "python" and "policy_phase" not in evaluation_env_options(config)
     experiment(mdp="authors", best_metric="vel_x_rms", results_dir=str(tmp_path / "authors"), **small)
     config = json.loads((tmp_path / "authors" / "0" / "config.json").read_text())
     assert config["mdp"] == "authors" and evaluation_env_options(config)["policy_phase"] is False
@@ -95,7 +103,11 @@ def test_each_table_2_method_differs_from_apex_only_where_the_authors_code_does(
     assert METHODS.get("single_critic") == replace(apex, multi_critic=False)
     assert METHODS.get("amp") == replace(apex, prior=False, adversarial="AMP")
     base = method_env_options(apex)
-    assert method_env_options(METHODS.get("motion_imitation")) == base == method_env_options(METHODS.get("single_critic"))
+    assert (
+        method_env_options(METHODS.get("motion_imitation"))
+        == base
+        == method_env_options(METHODS.get("single_critic"))
+    )
     assert method_env_options(METHODS.get("amp")) == {**base, "discriminator_features": True}
 
 

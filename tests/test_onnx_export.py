@@ -18,8 +18,15 @@ def trained_looking_agent(obs_dim=45, act_dim=12, seed=0):
     from mushroom_rl.core import MDPInfo
     from mushroom_rl.utils.spaces import Box
 
-    info = MDPInfo(Box(-np.inf * np.ones(obs_dim), np.inf * np.ones(obs_dim)), Box(-np.ones(act_dim), np.ones(act_dim)), 0.99, 1000)
-    agent = BatchedPPO(info, PPOConfig(actor_hidden=(64, 32), critic_hidden=(32,), activation="elu"), seed=seed)
+    info = MDPInfo(
+        Box(-np.inf * np.ones(obs_dim), np.inf * np.ones(obs_dim)),
+        Box(-np.ones(act_dim), np.ones(act_dim)),
+        0.99,
+        1000,
+    )
+    agent = BatchedPPO(
+        info, PPOConfig(actor_hidden=(64, 32), critic_hidden=(32,), activation="elu"), seed=seed
+    )
     rng = np.random.default_rng(seed)
     data = torch.as_tensor(rng.normal(3.0, 5.0, size=(500, obs_dim)), dtype=torch.float32)
     agent.model.update_normalizers(data, data)
@@ -79,7 +86,9 @@ def test_the_export_command_takes_a_zoo_name_and_an_agent_file(tmp_path, capsys)
     agent_file = tmp_path / "run" / "agent_epoch_3.pt"
     agent.save(agent_file)
     (tmp_path / "run" / "config.json").write_text(json.dumps({"env_name": "UnitreeGo2.trot"}))
-    assert cli(["export", str(tmp_path / "run"), "--onnx"]) == 0  # a folder without agent_best: the last epoch
+    assert (
+        cli(["export", str(tmp_path / "run"), "--onnx"]) == 0
+    )  # a folder without agent_best: the last epoch
     assert OnnxPolicy(agent_file.with_suffix(".onnx")).metadata["source"] == "run/agent_epoch_3"
 
 

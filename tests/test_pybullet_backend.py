@@ -9,13 +9,13 @@ import numpy as np
 import pybullet as p
 import pytest
 
+from mushroom_loco.expert_generation.backends.pybullet_backend import PyBulletA1Backend
 from mushroom_loco.kinematics.pybullet_conventions import (
     PyBulletMapping,
     a1_urdf_joint_name,
     mujoco_to_pybullet,
     pybullet_to_mujoco,
 )
-from mushroom_loco.expert_generation.backends.pybullet_backend import PyBulletA1Backend
 from mushroom_loco.robots import get_robot
 
 A1 = get_robot("a1")

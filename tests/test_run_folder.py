@@ -6,15 +6,21 @@ import json
 import shutil
 
 import pytest
+from killing import metric_cells as cells
 
 import mushroom_loco.utils.files as files
-from killing import metric_cells as cells
 from mushroom_loco.experiments.apex import experiment
 from mushroom_loco.experiments.common.checkpoints import CheckpointDamaged
 
 TINY = dict(
-    env_name="UnitreeGo2.trot", n_epochs=4, checkpoint_every=2, n_iterations_per_epoch=1, n_envs=2,
-    n_steps_per_env=4, n_eval_envs=1, n_eval_steps=4,
+    env_name="UnitreeGo2.trot",
+    n_epochs=4,
+    checkpoint_every=2,
+    n_iterations_per_epoch=1,
+    n_envs=2,
+    n_steps_per_env=4,
+    n_eval_envs=1,
+    n_eval_steps=4,
 )
 
 
@@ -86,7 +92,9 @@ def test_a_damaged_newest_checkpoint_falls_back_to_the_previous_one(whole, tmp_p
     (run / "resume_epoch_4.pkl").write_bytes(bytes(data))
     experiment(results_dir=str(tmp_path), seed=0, **TINY)
     out = capsys.readouterr().out
-    assert "passing over a damaged checkpoint" in out and "resume_epoch_4.pkl" in out and "after epoch 2" in out
+    assert (
+        "passing over a damaged checkpoint" in out and "resume_epoch_4.pkl" in out and "after epoch 2" in out
+    )
     assert cells(run) == cells(whole[0])
 
 

@@ -53,7 +53,9 @@ def test_bullet_forward_kinematics_puts_the_feet_where_mujoco_does(bullet_go2):
         mujoco.mj_forward(model, data)
         engine.load([data], [0])
         for k, site in enumerate(core.robot.feet):
-            state = p.getLinkState(body, engine.mapping.foot_links[k], computeForwardKinematics=True, physicsClientId=cid)
+            state = p.getLinkState(
+                body, engine.mapping.foot_links[k], computeForwardKinematics=True, physicsClientId=cid
+            )
             np.testing.assert_allclose(state[4], data.site_xpos[model.site(site).id], atol=1e-6)
         qpos, qvel = engine._read(cid, body, data.qpos)
         np.testing.assert_allclose(qpos, data.qpos, atol=1e-9)
@@ -87,7 +89,10 @@ def test_zero_action_stands_two_seconds_in_both_engines(prior):
 def test_the_loop_observes_bullets_state_as_the_mujoco_env_would():
     """After Bullet steps, the mirror holds Bullet's own state, and a MuJoCo env put in that state
     (same seed, same actions, so the same clocks and commands) observes exactly the same."""
-    envs = {b: BatchedLocoEnv("UnitreeGo2.trot", n_worlds=2, seed=3, backend=b, **OPTIONS) for b in ("pybullet", "mujoco")}
+    envs = {
+        b: BatchedLocoEnv("UnitreeGo2.trot", n_worlds=2, seed=3, backend=b, **OPTIONS)
+        for b in ("pybullet", "mujoco")
+    }
     first = {b: env.reset()[0] for b, env in envs.items()}
     np.testing.assert_array_equal(first["pybullet"], first["mujoco"])  # same start states
     actions = np.random.default_rng(0).uniform(-0.3, 0.3, size=(5, 2, 12))

@@ -21,7 +21,9 @@ def curriculum_of(env) -> TerrainCurriculum:
 
 def test_every_tile_type_spawns_a_standing_go2_on_its_platform():
     n_types = len(SMALL.types)
-    env = BatchedLocoEnv("UnitreeGo2.trot", 2 * n_types, seed=0, terrain=SMALL, reference_state_init=False, **OFF)
+    env = BatchedLocoEnv(
+        "UnitreeGo2.trot", 2 * n_types, seed=0, terrain=SMALL, reference_state_init=False, **OFF
+    )
     curriculum = curriculum_of(env)
     curriculum.levels[n_types:] = SMALL.n_levels - 1  # the hardest row for the second half
     env.reset()
@@ -65,7 +67,9 @@ def test_the_curriculum_promotes_far_walkers_and_demotes_short_ones():
     curriculum.commanded[:] = [3.0, 3.0, 2.0]  # metres asked for: far, 1/6 of it walked, 3/4 walked
     env.reset()
     np.testing.assert_array_equal(curriculum.levels, [2, 0, 1])
-    np.testing.assert_allclose(env.core.qpos[:, :2], env.core.terrain.tile_center(curriculum.levels, curriculum.types))
+    np.testing.assert_allclose(
+        env.core.qpos[:, :2], env.core.terrain.tile_center(curriculum.levels, curriculum.types)
+    )
     for _ in range(3):
         env.step(np.zeros((3, 12)))
     assert (curriculum.commanded > 0).all()  # the trot's command accumulates
@@ -81,11 +85,16 @@ def test_the_height_scan_sees_a_step_ahead():
     centre = flat.tile_center(0, 0)
     heights[:, x > centre[0] + 0.25] += 0.1  # a 10 cm step 25 cm ahead of the spawn point
     env = BatchedLocoEnv(
-        "UnitreeGo2.trot", 1, seed=0, terrain=replace(flat, heights=heights), reference_state_init=False,
-        policy_height_scan=True, **OFF,
+        "UnitreeGo2.trot",
+        1,
+        seed=0,
+        terrain=replace(flat, heights=heights),
+        reference_state_init=False,
+        policy_height_scan=True,
+        **OFF,
     )
     obs, info = env.reset()
-    scan = env.core.observe("critic")[0, -len(SCAN_POINTS):]
+    scan = env.core.observe("critic")[0, -len(SCAN_POINTS) :]
     z = env.core.qpos[0, 2]
     ahead = SCAN_POINTS[:, 0] > 0.3
     behind = SCAN_POINTS[:, 0] < 0.2
@@ -107,7 +116,9 @@ def test_an_apex_run_on_terrain_logs_its_levels_and_evaluates_on_fixed_tiles(tmp
     from mushroom_loco.experiments.apex import evaluation_env_options, experiment
     from mushroom_loco.experiments.common.runner import read_metrics
 
-    small = dict(n_epochs=1, n_iterations_per_epoch=1, n_envs=2, n_steps_per_env=4, n_eval_envs=1, n_eval_steps=4)
+    small = dict(
+        n_epochs=1, n_iterations_per_epoch=1, n_envs=2, n_steps_per_env=4, n_eval_envs=1, n_eval_steps=4
+    )
     experiment(terrain="rough", results_dir=str(tmp_path), **small)
     (row,) = read_metrics(tmp_path / "0")
     assert row["terrain_level_mean"] == 0.0 and row["terrain_level_max"] == 0
@@ -146,15 +157,21 @@ def test_a_terrain_run_starts_from_a_flat_ground_policy(tmp_path):
     from mushroom_loco.algorithms.checkpoint import CheckpointError
     from mushroom_loco.experiments.apex import experiment
 
-    small = dict(n_epochs=1, n_iterations_per_epoch=1, n_envs=2, n_steps_per_env=4, n_eval_envs=1, n_eval_steps=4)
+    small = dict(
+        n_epochs=1, n_iterations_per_epoch=1, n_envs=2, n_steps_per_env=4, n_eval_envs=1, n_eval_steps=4
+    )
     experiment(results_dir=str(tmp_path / "flat"), **small)
     flat = tmp_path / "flat" / "0" / "agent_epoch_1.pt"
-    env = BatchedLocoEnv("UnitreeGo2.trot", 1, terrain=SMALL, **OFF, **{"reference_state_init": False, "policy_phase": False})
+    env = BatchedLocoEnv(
+        "UnitreeGo2.trot", 1, terrain=SMALL, **OFF, **{"reference_state_init": False, "policy_phase": False}
+    )
     agent = BatchedPPO(env.info, critic_obs_dim=env.observations["critic"].dim, seed=5)
     agent.start_policy_from(flat)
     source = BatchedPPO.load(flat).model
     assert torch.equal(agent.model.actor[0].weight, source.actor[0].weight)
-    assert not torch.equal(agent.model.critics[0][0].weight[:, :5], source.critics[0][0].weight[:, :5])  # fresh
+    assert not torch.equal(
+        agent.model.critics[0][0].weight[:, :5], source.critics[0][0].weight[:, :5]
+    )  # fresh
     phased = BatchedLocoEnv("UnitreeGo2.trot", 1, **OFF)  # one more policy input (the phase)
     other = BatchedPPO(phased.info, critic_obs_dim=phased.observations["critic"].dim, seed=5)
     with pytest.raises(CheckpointError, match="does not fit"):

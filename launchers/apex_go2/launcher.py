@@ -9,7 +9,8 @@
 Grids: ``table2`` the gaits trot, pace, pronk, canter × APEX, motion imitation (no prior) and the
 single-critic ablation (A.6), under the authors' reading of the MDP (``mdp="authors"``,
 docs/apex_mdp.md; agent_best by Table 2's forward error); ``table2_v1`` the same under our first
-reading (``mdp="v1"``: what docs/results/apex_go2's first tables ran); ``adversarial`` trot and pace × APEX, AMP (least squares), AMP
+reading (``mdp="v1"``: what docs/results/apex_go2's first tables ran); ``adversarial`` trot and
+pace × APEX, AMP (least squares), AMP
 (MimicKit's BCE), ADD and the DeepMimic tracking baseline (same clips, DR and task/regularization
 rewards: the paper's fair AMP); ``schedules`` the action prior's decay (exponential, cosine,
 discrete; APEX, trot); ``multi_gait`` the task ``UnitreeGo2.gaits`` × APEX and motion imitation.

@@ -395,7 +395,11 @@ class BatchedPPO(Agent):
         source = BatchedPPO.load(path).model.state_dict()
         own = self.model.state_dict()
         policy = {k: v for k, v in source.items() if k.startswith(POLICY_KEYS)}
-        wrong = [f"{k}: {tuple(v.shape)} here, {tuple(own[k].shape)} wanted" for k, v in policy.items() if own[k].shape != v.shape]
+        wrong = [
+            f"{k}: {tuple(v.shape)} here, {tuple(own[k].shape)} wanted"
+            for k, v in policy.items()
+            if own[k].shape != v.shape
+        ]
         if wrong:
             raise CheckpointError(f"{path}: its policy does not fit this agent ({'; '.join(wrong)})")
         self.model.load_state_dict(policy, strict=False)

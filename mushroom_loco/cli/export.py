@@ -19,7 +19,9 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     what = parser.add_mutually_exclusive_group(required=True)
     what.add_argument("--onnx", action="store_true", help="write the policy as ONNX")
     what.add_argument("--zoo", metavar="NAME", help="put the run into the model zoo under NAME")
-    parser.add_argument("--out", type=Path, help="the ONNX file (default: <source>.onnx beside the agent file)")
+    parser.add_argument(
+        "--out", type=Path, help="the ONNX file (default: <source>.onnx beside the agent file)"
+    )
     parser.add_argument("--description", default="", help="the zoo card's description (with --zoo)")
     return parser
 

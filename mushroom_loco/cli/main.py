@@ -43,10 +43,12 @@ COMMANDS = {
         "mushroom_loco.cli.import_motion", "convert a motion file into a validated dataset (.npz)"
     ),
     "export": Command(
-        "mushroom_loco.cli.export", "a trained policy as an ONNX file (--onnx), or a run into the model zoo (--zoo)"
+        "mushroom_loco.cli.export",
+        "a trained policy as an ONNX file (--onnx), or a run into the model zoo (--zoo)",
     ),
     "sim2sim": Command(
-        "mushroom_loco.cli.sim2sim", "an exported ONNX policy evaluated in C MuJoCo and in PyBullet, side by side"
+        "mushroom_loco.cli.sim2sim",
+        "an exported ONNX policy evaluated in C MuJoCo and in PyBullet, side by side",
     ),
     "bench": Command("mushroom_loco.cli.bench", "run a benchmark script of the repository's benchmarks/"),
 }

@@ -92,10 +92,14 @@ class OnnxPolicy:
             onnx.checker.check_model(model)
             self.session = ort.InferenceSession(model.SerializeToString(), providers=["CPUExecutionProvider"])
         except Exception as err:  # protobuf, checker and runtime each raise their own types
-            raise OnnxPolicyError(f"{self.path} is not a readable ONNX model ({type(err).__name__}: {err})") from err
+            raise OnnxPolicyError(
+                f"{self.path} is not a readable ONNX model ({type(err).__name__}: {err})"
+            ) from err
         self.metadata = {entry.key: json.loads(entry.value) for entry in model.metadata_props}
         if self.metadata.get("format") != FORMAT:
-            raise OnnxPolicyError(f"{self.path} is an ONNX model but not a mushroom_loco policy (no {FORMAT!r})")
+            raise OnnxPolicyError(
+                f"{self.path} is an ONNX model but not a mushroom_loco policy (no {FORMAT!r})"
+            )
         self.obs_dim, self.act_dim = int(self.metadata["obs_dim"]), int(self.metadata["act_dim"])
 
     deterministic = True  # the exported graph gives the mean action; evaluators set and restore this
@@ -109,7 +113,9 @@ class OnnxPolicy:
         single = obs.ndim == 1
         batch = np.atleast_2d(obs)
         if batch.ndim != 2 or batch.shape[1] != self.obs_dim:
-            raise ValueError(f"{self.path.name} expects observations of shape (N, {self.obs_dim}), got {obs.shape}")
+            raise ValueError(
+                f"{self.path.name} expects observations of shape (N, {self.obs_dim}), got {obs.shape}"
+            )
         if not np.all(np.isfinite(batch)):
             raise ValueError(f"{self.path.name}: the observation holds NaN or inf")
         (actions,) = self.session.run([OUTPUT], {INPUT: batch})

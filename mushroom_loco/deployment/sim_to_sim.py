@@ -40,15 +40,21 @@ def evaluate_in_engines(
     policy = OnnxPolicy(policy_path)
     env_name = policy.metadata.get("env_name")
     if not env_name:
-        raise ValueError(f"{policy_path} names no env in its metadata; export it from a run folder or zoo name")
+        raise ValueError(
+            f"{policy_path} names no env in its metadata; export it from a run folder or zoo name"
+        )
     options = {**(policy.metadata.get("env_options") or {}), **NOMINAL, **(env_options or {})}
     results = {}
     for engine in engines:
         env = BatchedLocoEnv(env_name, n_worlds, seed=seed, n_threads=1, backend=engine, **options)
         if env.observation.dim != policy.obs_dim:
-            raise ValueError(f"{env_name} observes {env.observation.dim} values; the policy expects {policy.obs_dim}")
+            raise ValueError(
+                f"{env_name} observes {env.observation.dim} values; the policy expects {policy.obs_dim}"
+            )
         try:
-            evaluator = TrackingEvaluator(env, n_steps, forward_metric=True, skip_steps=min(100, n_steps // 2))
+            evaluator = TrackingEvaluator(
+                env, n_steps, forward_metric=True, skip_steps=min(100, n_steps // 2)
+            )
             results[engine] = evaluator(policy)
         finally:
             env.close()
@@ -68,7 +74,15 @@ def main(argv: list[str] | None = None, prog: str | None = None) -> int:
     if args.worlds < 1 or args.steps < 1:
         parser.error(f"--worlds and --steps must be >= 1, got {args.worlds} and {args.steps}")
     results = evaluate_in_engines(args.policy, args.worlds, args.steps, args.seed)
-    keys = ("vel_x_rms", "vel_rms", "height_rms", "episode_length", "fall_rate", "forward_speed", "command_speed")
+    keys = (
+        "vel_x_rms",
+        "vel_rms",
+        "height_rms",
+        "episode_length",
+        "fall_rate",
+        "forward_speed",
+        "command_speed",
+    )
     print(f"{'engine':<10}" + "".join(f"{k:>15}" for k in keys))
     for engine, metrics in results.items():
         print(f"{engine:<10}" + "".join(f"{metrics[k]:>15.4f}" for k in keys))

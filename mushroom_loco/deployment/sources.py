@@ -31,7 +31,10 @@ def _from_run_folder(folder: Path, agent_path: Path) -> PolicySource:
     except json.JSONDecodeError as err:
         raise ValueError(f"{config_path} is not valid JSON ({err})") from None
     return PolicySource(
-        agent_path, config.get("env_name"), evaluation_env_options(config), label=f"{folder.name}/{agent_path.stem}"
+        agent_path,
+        config.get("env_name"),
+        evaluation_env_options(config),
+        label=f"{folder.name}/{agent_path.stem}",
     )
 
 
@@ -44,7 +47,9 @@ def resolve_policy(source: str | Path) -> PolicySource:
         if not agent_path.is_file():
             epochs = sorted(path.glob("agent_epoch_*.pt"), key=lambda p: int(p.stem.rsplit("_", 1)[1]))
             if not epochs:
-                raise FileNotFoundError(f"{path} holds no agent_best.pt nor agent_epoch_*.pt: not a finished run folder")
+                raise FileNotFoundError(
+                    f"{path} holds no agent_best.pt nor agent_epoch_*.pt: not a finished run folder"
+                )
             agent_path = epochs[-1]
         return _from_run_folder(path, agent_path)
     if path.is_file():

@@ -42,7 +42,9 @@ class TerrainEvaluator:
             tiles = [(name, config.n_levels - 1) for name in config.types]
         for name, level in tiles:
             if name not in config.types or not 0 <= level < config.n_levels:
-                raise ValueError(f"no tile ({name!r}, {level}) in a grid of {config.types} × {config.n_levels} levels")
+                raise ValueError(
+                    f"no tile ({name!r}, {level}) in a grid of {config.types} × {config.n_levels} levels"
+                )
         if n_steps < 1 or n_features < 0:
             raise ValueError(f"need n_steps >= 1 and n_features >= 0, got {n_steps} and {n_features}")
         self.env, self.tiles, self.n_steps = env, list(tiles), int(n_steps)
@@ -68,7 +70,9 @@ class TerrainEvaluator:
         for _ in range(self.n_steps):
             obs, _, absorbing, info = env.step(np.asarray(agent.draw_action(obs)).reshape(n, -1), mask=alive)
             length += alive
-            farthest = np.where(alive, np.maximum(farthest, np.linalg.norm(core.qpos[:, :2] - start, axis=1)), farthest)
+            farthest = np.where(
+                alive, np.maximum(farthest, np.linalg.norm(core.qpos[:, :2] - start, axis=1)), farthest
+            )
             fell |= absorbing & alive
             alive &= ~(absorbing | info["timeout"])
             if not alive.any():

@@ -249,7 +249,9 @@ def experiment(
         runner = OnPolicyRunner(
             env, agent, n_steps_per_env, reward_groups=groups, prior_schedule=prior, style=style
         )
-        evaluator = TrackingEvaluator(eval_env, n_eval_steps, forward_metric=mdp == "authors", skip_steps=skipped)
+        evaluator = TrackingEvaluator(
+            eval_env, n_eval_steps, forward_metric=mdp == "authors", skip_steps=skipped
+        )
         return OnPolicyTrainer(runner, evaluator, n_iterations_per_epoch)
 
     record = {**hyper, "labels": labels, **disc_record}

@@ -12,8 +12,8 @@ and end-effector errors). When the run is done it is evaluated once more under t
 ``test_forces.json``. Files as every ``ExperimentRunner`` run.
 """
 
-import json
 import inspect
+import json
 from dataclasses import replace
 from pathlib import Path
 

@@ -23,7 +23,6 @@ from mushroom_loco.expert_generation.stance_forces import STANCE_SOLVERS
 from mushroom_loco.registry import UnknownNameError
 from mushroom_loco.robots import ROBOTS
 
-
 MAX_SAMPLES = 10_000_000  # per trajectory: 5.5 h of walking at 500 Hz, ~1 GB of arrays; more is a typo
 
 
@@ -67,13 +66,23 @@ def parse_args(
     parser.add_argument(
         "--noise-seeds", type=positive_int, default=3, help="trajectories per direction; seed 0 noise-free"
     )
-    parser.add_argument("--noise-std", type=nonnegative_float, default=0.02, help="torque noise std / torque limit")
     parser.add_argument(
-        "--samples", type=bounded(int, 2, MAX_SAMPLES), default=50_000, help="samples per trajectory at the record rate"
+        "--noise-std", type=nonnegative_float, default=0.02, help="torque noise std / torque limit"
     )
-    parser.add_argument("--record-rate", type=positive_float, default=500.0, help="Hz at which samples are recorded")
     parser.add_argument(
-        "--env-rate", type=nonnegative_float, default=100.0, help="resample to this rate; 0 keeps the record rate"
+        "--samples",
+        type=bounded(int, 2, MAX_SAMPLES),
+        default=50_000,
+        help="samples per trajectory at the record rate",
+    )
+    parser.add_argument(
+        "--record-rate", type=positive_float, default=500.0, help="Hz at which samples are recorded"
+    )
+    parser.add_argument(
+        "--env-rate",
+        type=nonnegative_float,
+        default=100.0,
+        help="resample to this rate; 0 keeps the record rate",
     )
     parser.add_argument(
         "--yaw-augmentation", type=float, nargs="*", default=(), help="extra yaw copies (degrees)"
@@ -84,9 +93,14 @@ def parse_args(
     parser.add_argument(
         "--physics-dt", type=positive_float, default=None, help="s (default: the robot's expert settings)"
     )
-    parser.add_argument("--seed", type=bounded(int, 0), default=0, help="seed of the noise (one seed, one dataset)")
     parser.add_argument(
-        "--workers", type=positive_int, default=1, help="processes for the trajectories (same dataset for any)"
+        "--seed", type=bounded(int, 0), default=0, help="seed of the noise (one seed, one dataset)"
+    )
+    parser.add_argument(
+        "--workers",
+        type=positive_int,
+        default=1,
+        help="processes for the trajectories (same dataset for any)",
     )
     parser.add_argument("--quiet", action="store_true", help="no progress output")
     args = parser.parse_args(argv)

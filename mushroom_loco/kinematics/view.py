@@ -115,7 +115,9 @@ class StateView:
         terrain = self.terrain
         if terrain is None:
             return z
-        return self.cached("base_height", lambda: z - terrain.height_at(self.qpos[:, self.layout.base_pos[:2]]))
+        return self.cached(
+            "base_height", lambda: z - terrain.height_at(self.qpos[:, self.layout.base_pos[:2]])
+        )
 
     @property
     def action(self) -> np.ndarray:

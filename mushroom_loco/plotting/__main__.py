@@ -58,7 +58,9 @@ def report(folder: Path, out: Path, study: str, threshold: float, **overrides) -
         )
     chosen = replace(STUDIES[study], **{k: v for k, v in overrides.items() if v is not None})
     # runs of the APEX authors' evaluation also log Table 2's forward-only error: it leads
-    forward = study == "apex" and all("vel_x_rms" in run for runs in results.values() for run in runs.values())
+    forward = study == "apex" and all(
+        "vel_x_rms" in run for runs in results.values() for run in runs.values()
+    )
     if forward:
         chosen = replace(chosen, columns=("vel_x_rms", *chosen.columns))
     if chosen.panel is None:
@@ -68,7 +70,12 @@ def report(folder: Path, out: Path, study: str, threshold: float, **overrides) -
     if study == "apex":
         values = ("vel_x_rms", "vel_rms", "height_rms") if forward else ("vel_rms", "height_rms")
         table = tracking_report(
-            results, threshold, columns_axis=chosen.panel or "gait", values=values, best_column=values[0], order=chosen.order
+            results,
+            threshold,
+            columns_axis=chosen.panel or "gait",
+            values=values,
+            best_column=values[0],
+            order=chosen.order,
         )
     else:
         table = results_table(results, *chosen.columns[:2])

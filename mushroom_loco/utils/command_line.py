@@ -64,11 +64,15 @@ def bounded(kind: type, low: float | None = None, high: float | None = None, low
         try:
             value = kind(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"expected {'an integer' if kind is int else 'a number'}, got {text!r}") from None
+            raise argparse.ArgumentTypeError(
+                f"expected {'an integer' if kind is int else 'a number'}, got {text!r}"
+            ) from None
         if value != value or value in (float("inf"), float("-inf")):
             raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
         if low is not None and (value <= low if low_open else value < low):
-            raise argparse.ArgumentTypeError(f"expected a value {'>' if low_open else '>='} {low:g}, got {text}")
+            raise argparse.ArgumentTypeError(
+                f"expected a value {'>' if low_open else '>='} {low:g}, got {text}"
+            )
         if high is not None and value > high:
             raise argparse.ArgumentTypeError(f"expected a value <= {high:g}, got {text}")
         return value

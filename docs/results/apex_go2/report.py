@@ -82,7 +82,8 @@ def sim_to_sim(run_dir: Path, config: dict, n_worlds: int = 8, n_steps: int = 50
 def sim_to_sim_table(engines: dict) -> str:
     """Markdown: each best agent's tracking in the training engine and in PyBullet."""
     lines = [
-        "## Sim-to-sim: the best agents from their ONNX files (8 worlds × 500 steps, nominal robot, pushes off)",
+        "## Sim-to-sim: the best agents from their ONNX files"
+        " (8 worlds × 500 steps, nominal robot, pushes off)",
         "",
         "| run | engine | vel_x_rms | vel_rms | height_rms | episode length | fall rate |",
         "|---|---|---|---|---|---|---|",
@@ -104,7 +105,9 @@ def main() -> None:
     parser.add_argument("--n_steps", type=int, default=300, help="deployment rollout length")
     parser.add_argument("--video", action="store_true", help="also render a video per best agent")
     parser.add_argument(
-        "--sim2sim", action="store_true", help="also each best agent from its ONNX file in C MuJoCo and PyBullet"
+        "--sim2sim",
+        action="store_true",
+        help="also each best agent from its ONNX file in C MuJoCo and PyBullet",
     )
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)

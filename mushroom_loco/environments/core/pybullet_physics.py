@@ -27,7 +27,11 @@ import mujoco
 import numpy as np
 
 from mushroom_loco.environments.core.urdf import model_to_urdf
-from mushroom_loco.kinematics.pybullet_conventions import PyBulletMapping, mujoco_to_pybullet, pybullet_to_mujoco
+from mushroom_loco.kinematics.pybullet_conventions import (
+    PyBulletMapping,
+    mujoco_to_pybullet,
+    pybullet_to_mujoco,
+)
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -72,7 +76,9 @@ class PyBulletPhysics:
         self._nominal = model
         floor = model.geom("floor").id
         if model.geom_type[floor] != mujoco.mjtGeom.mjGEOM_PLANE:
-            raise PyBulletBackendError("the pybullet backend has a plane for ground; terrain is not built in Bullet")
+            raise PyBulletBackendError(
+                "the pybullet backend has a plane for ground; terrain is not built in Bullet"
+            )
         self._actuator_joints = model.actuator_trnid[:, 0].copy()
         self._joint_of_spec = np.array([model.joint(name).id for name in robot.joint_names])
         self._qpos_of_joint = model.jnt_qposadr[self._joint_of_spec]
@@ -96,7 +102,9 @@ class PyBulletPhysics:
             os.unlink(path)
         p0, c0, b0 = p, self.clients[0], self.bodies[0]
         self.mapping = PyBulletMapping.from_pybullet(p0, b0, c0, robot, joint_name=_same, foot_link=_same)
-        infos = [p0.getJointInfo(b0, j, physicsClientId=c0) for j in range(p0.getNumJoints(b0, physicsClientId=c0))]
+        infos = [
+            p0.getJointInfo(b0, j, physicsClientId=c0) for j in range(p0.getNumJoints(b0, physicsClientId=c0))
+        ]
         self._link_of_body = {info[12].decode(): info[0] for info in infos}
         self._link_of_body[robot.base_body] = -1
         # (MuJoCo body id, Bullet link) of every body of the robot, and Bullet's principal moments
@@ -122,8 +130,12 @@ class PyBulletPhysics:
                 p.changeDynamics(body, link, linearDamping=0.0, angularDamping=0.0, physicsClientId=cid)
             # Bullet's velocity motors at target 0 with MuJoCo's frictionloss as their force: dry friction
             p.setJointMotorControlArray(
-                body, self._joint_ids, p.VELOCITY_CONTROL, targetVelocities=[0.0] * len(self._joint_ids),
-                forces=list(self._frictionloss), physicsClientId=cid,
+                body,
+                self._joint_ids,
+                p.VELOCITY_CONTROL,
+                targetVelocities=[0.0] * len(self._joint_ids),
+                forces=list(self._frictionloss),
+                physicsClientId=cid,
             )
         self.load(datas, np.arange(self.n_worlds))
 
@@ -142,7 +154,9 @@ class PyBulletPhysics:
             p.resetBasePositionAndOrientation(body, state.base_pos, state.base_quat_xyzw, physicsClientId=cid)
             p.resetBaseVelocity(body, state.base_lin_vel_world, state.base_ang_vel_world, physicsClientId=cid)
             for j in self._joint_ids:
-                p.resetJointState(body, j, state.joint_pos_urdf[j], state.joint_vel_urdf[j], physicsClientId=cid)
+                p.resetJointState(
+                    body, j, state.joint_pos_urdf[j], state.joint_vel_urdf[j], physicsClientId=cid
+                )
 
     def step(
         self,
@@ -214,7 +228,9 @@ class PyBulletPhysics:
         by_joint = dict(zip(self._joint_of_spec.tolist(), spec_torques))
         return np.array([by_joint.get(int(j), 0.0) for j in self._actuator_joints])
 
-    def _actuator_torques(self, model: mujoco.MjModel, ctrl: np.ndarray, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+    def _actuator_torques(
+        self, model: mujoco.MjModel, ctrl: np.ndarray, q: np.ndarray, qd: np.ndarray
+    ) -> np.ndarray:
         """MuJoCo's affine actuator force gain·ctrl + b0 + b1·q + b2·q̇ (motors, position servos),
         clipped as the model clips it, per spec joint."""
         spec_index = {int(j): k for k, j in enumerate(self._joint_of_spec)}
@@ -245,13 +261,21 @@ class PyBulletPhysics:
             )
         written = self._written_mass[i]
         if written is None:
-            written = self._written_mass[i] = (self._nominal.body_mass.copy(), self._nominal.body_inertia.copy())
-        if not (np.array_equal(written[0], model.body_mass) and np.array_equal(written[1], model.body_inertia)):
+            written = self._written_mass[i] = (
+                self._nominal.body_mass.copy(),
+                self._nominal.body_inertia.copy(),
+            )
+        if not (
+            np.array_equal(written[0], model.body_mass) and np.array_equal(written[1], model.body_inertia)
+        ):
             for bid, link in self._links:
                 scale = model.body_inertia[bid].sum() / self._nominal.body_inertia[bid].sum()
                 p.changeDynamics(
-                    body, link, mass=float(model.body_mass[bid]),
-                    localInertiaDiagonal=list(self._loaded_inertia[link] * scale), physicsClientId=cid,
+                    body,
+                    link,
+                    mass=float(model.body_mass[bid]),
+                    localInertiaDiagonal=list(self._loaded_inertia[link] * scale),
+                    physicsClientId=cid,
                 )
             self._written_mass[i] = (model.body_mass.copy(), model.body_inertia.copy())
         friction = self._written_friction[i]
@@ -272,7 +296,9 @@ class PyBulletPhysics:
             if link is None:
                 raise PyBulletBackendError(f"a force on body {name!r}, which is not in the Bullet robot")
             force, torque = data.xfrc_applied[b, :3], data.xfrc_applied[b, 3:]
-            self._p.applyExternalForce(body, link, list(force), list(data.xipos[b]), self._p.WORLD_FRAME, physicsClientId=cid)
+            self._p.applyExternalForce(
+                body, link, list(force), list(data.xipos[b]), self._p.WORLD_FRAME, physicsClientId=cid
+            )
             self._p.applyExternalTorque(body, link, list(torque), self._p.WORLD_FRAME, physicsClientId=cid)
 
     def close(self) -> None:

@@ -87,7 +87,9 @@ def _collisions(model: mujoco.MjModel, body: int) -> str:
     return "".join(out)
 
 
-def model_to_urdf(model: mujoco.MjModel, base_body: str, sites: tuple[str, ...] = ()) -> tuple[str, JointDynamics]:
+def model_to_urdf(
+    model: mujoco.MjModel, base_body: str, sites: tuple[str, ...] = ()
+) -> tuple[str, JointDynamics]:
     """URDF text of the tree under ``base_body`` (a free-joint body) and the hinges' dynamics."""
     base = model.body(base_body).id
     links, joints, names = [], [], []
@@ -96,10 +98,15 @@ def model_to_urdf(model: mujoco.MjModel, base_body: str, sites: tuple[str, ...] 
         if body != base and not _under(model, body, base):
             continue
         name = model.body(body).name
-        links.append(f"<link name={quoteattr(name)}>{_inertial(model, body)}{_collisions(model, body)}</link>")
+        links.append(
+            f"<link name={quoteattr(name)}>{_inertial(model, body)}{_collisions(model, body)}</link>"
+        )
         if body == base:
             continue
-        if model.body_jntnum[body] != 1 or model.jnt_type[model.body_jntadr[body]] != mujoco.mjtJoint.mjJNT_HINGE:
+        if (
+            model.body_jntnum[body] != 1
+            or model.jnt_type[model.body_jntadr[body]] != mujoco.mjtJoint.mjJNT_HINGE
+        ):
             raise UrdfConversionError(f"body {name!r} needs exactly one hinge joint for URDF export")
         joint = model.body_jntadr[body]
         dof = model.jnt_dofadr[joint]
@@ -125,14 +132,17 @@ def model_to_urdf(model: mujoco.MjModel, base_body: str, sites: tuple[str, ...] 
         site = model.site(site_name).id
         parent = model.body(model.site_bodyid[site]).name
         links.append(  # a massless frame: PyBullet reports its pose, it adds nothing to the dynamics
-            f"<link name={quoteattr(site_name)}><inertial><mass value=\"0\"/>"
+            f'<link name={quoteattr(site_name)}><inertial><mass value="0"/>'
             '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>'
         )
         joints.append(
             f'<joint name={quoteattr(site_name + "_fixed")} type="fixed"><parent link={quoteattr(parent)}/>'
-            f"<child link={quoteattr(site_name)}/>{_origin(model.site_pos[site], model.site_quat[site])}</joint>"
+            f"<child link={quoteattr(site_name)}/>"
+            f"{_origin(model.site_pos[site], model.site_quat[site])}</joint>"
         )
-    text = '<?xml version="1.0"?>\n<robot name="mushroom_loco">\n' + "\n".join(links + joints) + "\n</robot>\n"
+    text = (
+        '<?xml version="1.0"?>\n<robot name="mushroom_loco">\n' + "\n".join(links + joints) + "\n</robot>\n"
+    )
     return text, JointDynamics(tuple(names), np.array(damping), np.array(friction), np.array(armature))
 
 

@@ -62,7 +62,9 @@ class BodyHeight(RewardTerm):
 
     def __call__(self, ctx: RewardContext) -> np.ndarray:
         height = ctx.view.base_height  # above the ground under the base
-        target = self.target if self.reference is None else self.reference.base_height[self.reference.scored_frame]
+        target = (
+            self.target if self.reference is None else self.reference.base_height[self.reference.scored_frame]
+        )
         return (height - target) ** 2
 
 
@@ -95,7 +97,10 @@ class ImitationJointAngles(RewardTerm):
         self.reference, self.sigma = reference, sigma
 
     def __call__(self, ctx: RewardContext) -> np.ndarray:
-        err = ctx.view.qpos[:, ctx.view.layout.joint_pos] - self.reference.joint_pos[self.reference.scored_frame]
+        err = (
+            ctx.view.qpos[:, ctx.view.layout.joint_pos]
+            - self.reference.joint_pos[self.reference.scored_frame]
+        )
         return np.exp(-np.mean(err * err, axis=-1) / self.sigma)
 
 

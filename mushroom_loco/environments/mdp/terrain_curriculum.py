@@ -56,13 +56,19 @@ class TerrainCurriculum(Hook):
         demote_fraction (float, 0.5): the share of the commanded distance below which a world moves down.
     """
 
-    def __init__(self, max_initial_level: int = 0, curriculum: bool = True, demote_fraction: float = 0.5) -> None:
+    def __init__(
+        self, max_initial_level: int = 0, curriculum: bool = True, demote_fraction: float = 0.5
+    ) -> None:
         if max_initial_level < 0 or not 0.0 < demote_fraction <= 1.0:
             raise ValueError(
                 f"TerrainCurriculum needs max_initial_level >= 0 and 0 < demote_fraction <= 1, "
                 f"got {max_initial_level} and {demote_fraction}"
             )
-        self.max_initial_level, self.curriculum, self.demote_fraction = max_initial_level, curriculum, demote_fraction
+        self.max_initial_level, self.curriculum, self.demote_fraction = (
+            max_initial_level,
+            curriculum,
+            demote_fraction,
+        )
 
     def bind(self, worlds: LocoWorlds) -> None:
         terrain = worlds.terrain
@@ -131,11 +137,14 @@ def terrain_option(
     if isinstance(terrain, str):
         if terrain not in TERRAIN_PRESETS:
             raise ValueError(
-                f"unknown terrain {terrain!r}; expected one of {sorted(TERRAIN_PRESETS)}, a TerrainConfig or None"
+                f"unknown terrain {terrain!r}; expected one of {sorted(TERRAIN_PRESETS)}, "
+                "a TerrainConfig or None"
             )
         terrain = TERRAIN_PRESETS[terrain]
     if isinstance(terrain, TerrainConfig):
         terrain = generate_terrain(terrain)
     if not isinstance(terrain, Terrain):
-        raise ValueError(f"terrain must be None, a preset name, a TerrainConfig or a Terrain, got {terrain!r}")
+        raise ValueError(
+            f"terrain must be None, a preset name, a TerrainConfig or a Terrain, got {terrain!r}"
+        )
     return terrain, (TerrainCurriculum(max_initial_level, curriculum),)

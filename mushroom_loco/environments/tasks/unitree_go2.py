@@ -36,8 +36,6 @@ from mushroom_loco.environments.mdp.commands import CommandResampler, VelocityCo
 from mushroom_loco.environments.mdp.control import PDControl
 from mushroom_loco.environments.mdp.initial_state import DefaultPose
 from mushroom_loco.environments.mdp.perturbations import VelocityPush
-from mushroom_loco.environments.mdp.terrain import Terrain, TerrainConfig
-from mushroom_loco.environments.mdp.terrain_curriculum import terrain_option
 from mushroom_loco.environments.mdp.randomization import (
     APEX_RANDOMIZATION,
     ModelRandomizer,
@@ -45,6 +43,8 @@ from mushroom_loco.environments.mdp.randomization import (
 )
 from mushroom_loco.environments.mdp.rewards import Reward
 from mushroom_loco.environments.mdp.termination import FallLimits
+from mushroom_loco.environments.mdp.terrain import Terrain, TerrainConfig
+from mushroom_loco.environments.mdp.terrain_curriculum import terrain_option
 from mushroom_loco.environments.motion.go2_clips import reference_clip
 from mushroom_loco.environments.motion.multi_gait import MultiGaitReference
 from mushroom_loco.environments.motion.reference import ReferenceMotion
@@ -280,7 +280,8 @@ class UnitreeGo2(LocoEnv):
             hooks.append(VelocityPush() if pushes is True else pushes)
         if terrain is not None and tracker is not None:
             raise ValueError(
-                "tracking compares root positions with the clip's flat-ground ones; it does not run on terrain yet"
+                "tracking compares root positions with the clip's flat-ground ones; "
+                "it does not run on terrain yet"
             )
         ground, terrain_hooks = terrain_option(terrain, terrain_curriculum)
         hooks.extend(terrain_hooks)  # last: it moves the start state the others set onto its tile

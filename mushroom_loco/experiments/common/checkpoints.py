@@ -84,7 +84,9 @@ def write_checkpoint(run_dir: Path, epoch: int, identity: dict, snapshot: dict, 
         "files": {path.name: file_record(path) for path in (resume, agent_file)},
         "resume": resume.name,
     }
-    previous = {k: old[k] for k in ("epoch", "files", "resume")} if old and old.get("epoch") != epoch else None
+    previous = (
+        {k: old[k] for k in ("epoch", "files", "resume")} if old and old.get("epoch") != epoch else None
+    )
     manifest = {"format": FORMAT, **identity, **current, "previous": previous}
     with atomic_path(run_dir / MANIFEST) as tmp:
         tmp.write_text(json.dumps(manifest, indent=1))
@@ -117,11 +119,14 @@ def load_checkpoint(run_dir: Path, identity: dict) -> tuple[dict | None, list[st
         with (run_dir / entry["resume"]).open("rb") as f:
             snapshot = pickle.load(f)
         if snapshot.get("epoch") != entry["epoch"]:
-            passed_over.append(f"epoch {entry['epoch']}: {entry['resume']} holds epoch {snapshot.get('epoch')}")
+            passed_over.append(
+                f"epoch {entry['epoch']}: {entry['resume']} holds epoch {snapshot.get('epoch')}"
+            )
             continue
         return snapshot, passed_over
     raise CheckpointDamaged(
-        f"no intact checkpoint in {run_dir}: " + "; ".join(passed_over)
+        f"no intact checkpoint in {run_dir}: "
+        + "; ".join(passed_over)
         + ". Restore the files named, or delete the run folder to start again"
     )
 

@@ -8,7 +8,6 @@ import inspect
 import typing
 from collections.abc import Callable, Iterable
 
-
 # how alike a label must be to an option's name to count as its typo (difflib's ratio: 2·matches /
 # total length; "seeed" ~ "seed" 0.89, "n_epocs" ~ "n_epochs" 0.93, the launchers' "gait" ~ nothing)
 TYPO_CUTOFF = 0.8
@@ -73,7 +72,8 @@ class HyperParameters:
         if typos:
             close = difflib.get_close_matches(typos[0], list(defaults), n=1, cutoff=0.0)
             raise TypeError(
-                f"unknown hyper-parameters {typos}; did you mean {close[0]!r}? Expected one of: {', '.join(defaults)}"
+                f"unknown hyper-parameters {typos}; did you mean {close[0]!r}? "
+                f"Expected one of: {', '.join(defaults)}"
             )
         names = [*known, *defaults]
         for key in options:
@@ -81,7 +81,9 @@ class HyperParameters:
                 continue
             close = difflib.get_close_matches(key, names, n=1, cutoff=TYPO_CUTOFF)
             if close:
-                raise TypeError(f"unknown option {key!r}: did you mean {close[0]!r}? (an option, not a label)")
+                raise TypeError(
+                    f"unknown option {key!r}: did you mean {close[0]!r}? (an option, not a label)"
+                )
         hyper = {name: options.get(name, default) for name, default in defaults.items()}
         return hyper, {k: v for k, v in options.items() if k not in defaults}
 

@@ -179,8 +179,8 @@ class ExperimentRunner:
             rows = read_metrics(self.run_dir)[: state["epoch"]]
             if len(rows) < state["epoch"]:
                 raise RuntimeError(
-                    f"{self.run_dir / 'metrics.csv'} has {len(rows)} rows, the checkpoint of state.json is of "
-                    f"epoch {state['epoch']}: a resume would leave a gap; restore metrics.csv"
+                    f"{self.run_dir / 'metrics.csv'} has {len(rows)} rows, the checkpoint of state.json "
+                    f"is of epoch {state['epoch']}: a resume would leave a gap; restore metrics.csv"
                 )
         writer = _tensorboard(self.run_dir, purge_step=state["env_steps"] if rows else None)
         row: dict = rows[-1] if rows else {}

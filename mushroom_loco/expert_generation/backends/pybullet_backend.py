@@ -19,13 +19,13 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
+from mushroom_loco.expert_generation.state import RobotState, SimulatorBackend
+from mushroom_loco.kinematics.layout import as_index
 from mushroom_loco.kinematics.pybullet_conventions import (
     PyBulletMapping,
     mujoco_to_pybullet,
     pybullet_to_mujoco,
 )
-from mushroom_loco.expert_generation.state import RobotState, SimulatorBackend
-from mushroom_loco.kinematics.layout import as_index
 from mushroom_loco.robots import RobotSpec, get_robot
 from mushroom_loco.rotations import quat_to_matrix, xyzw_to_wxyz, yaw_quaternion
 
