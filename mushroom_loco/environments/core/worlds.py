@@ -60,6 +60,7 @@ def _model_changes(base: mujoco.MjModel, model: mujoco.MjModel) -> dict[str, np.
 
 
 BACKENDS = ("mujoco", "warp", "pybullet")
+ACTION_BOUND = 1e3  # |action| beyond this is clipped: torque/position modes clip at 1, PD at 100 at most
 IN_USE = "these WorldPieces already run an env; build fresh ones for each env (pieces_of)"
 
 
@@ -340,6 +341,14 @@ class LocoWorlds:
         ids = np.arange(self.n_worlds) if mask is None else np.flatnonzero(mask)
         if states is not None and len(states) != len(ids):
             raise ValueError(f"got {len(states)} start states for {len(ids)} worlds to reset")
+        given = np.zeros(len(ids), dtype=bool)
+        for k, state in enumerate(states or ()):
+            if state is not None:  # None: that world draws its start
+                self._check_start_state(k, state)
+                given[k] = True
+        # hooks that place worlds (reference state initialization, terrain tiles) leave given states alone
+        self.given_start = getattr(self, "given_start", np.zeros(self.n_worlds, dtype=bool))
+        self.given_start[ids] = given
         self._zero_episode_sums(ids)
         for k, i in enumerate(ids):
             state = self.draw_episode_start(self.rngs[i], None if states is None else states[k])
@@ -488,6 +497,24 @@ class LocoWorlds:
         return observation(view).reshape(lead + (observation.dim,))
 
     # pieces and helpers ----------------------------------------------------------------------
+    def _check_start_state(self, k: int, state: InitialState) -> None:
+        """A start state given to ``reset``: qpos (nq,) and qvel (nv,), finite, a unit-able quaternion."""
+        qpos, qvel = np.asarray(state.qpos, dtype=float), np.asarray(state.qvel, dtype=float)
+        if qpos.shape != (self.model.nq,) or qvel.shape != (self.model.nv,):
+            raise ValueError(
+                f"start state {k}: expected qpos ({self.model.nq},) and qvel ({self.model.nv},), "
+                f"got {qpos.shape} and {qvel.shape}"
+            )
+        for name, values in (("qpos", qpos), ("qvel", qvel)):
+            if not np.isfinite(values).all():
+                raise ValueError(
+                    f"start state {k}: {name}[{int(np.argwhere(~np.isfinite(values))[0, 0])}] is not finite"
+                )
+        if np.linalg.norm(qpos[self.layout.base_quat]) < 1e-9:
+            raise ValueError(
+                f"start state {k}: the base quaternion qpos{list(self.layout.base_quat)} is zero"
+            )
+
     def draw_episode_start(self, rng: np.random.Generator, state: InitialState | None = None) -> InitialState:
         """``state`` or a draw of the initial-state distribution, with a goal (the state's own,
         else drawn from the goal space). All randomness comes from ``rng``."""
@@ -497,12 +524,20 @@ class LocoWorlds:
         return InitialState(state.qpos, state.qvel, goal)
 
     def check_action(self, action: np.ndarray) -> np.ndarray:
-        """The action as float array of the action shape (leading batch dims allowed), or ActionError."""
-        action = np.asarray(action, dtype=float)
+        """The action as float array of the action shape (leading batch dims allowed), or ActionError;
+        finite values beyond ±``ACTION_BOUND`` are clipped to it (no control mode uses more; a
+        −1e308 would otherwise turn the last-action observation and the action-rate reward to inf)."""
+        try:
+            action = np.asarray(action, dtype=float)
+        except (TypeError, ValueError) as err:
+            raise ActionError(f"expected an action of numbers of shape {self._action_shape}: {err}") from None
         if action.shape[-1:] != self._action_shape or action.ndim > 2:
             raise ActionError(f"expected an action of shape {self._action_shape}, got {action.shape}")
         if not np.isfinite(action).all():
-            raise ActionError(f"action has NaN or inf entries: {action}")
+            bad = tuple(int(i) for i in np.argwhere(~np.isfinite(action))[0])
+            raise ActionError(f"action has NaN or inf entries (first at index {bad}): {action}")
+        if np.abs(action).max(initial=0.0) > ACTION_BOUND:
+            action = np.clip(action, -ACTION_BOUND, ACTION_BOUND)
         return action
 
     def view(self) -> StateView:

@@ -92,7 +92,10 @@ class TerrainCurriculum(Hook):
             self._move(worlds, ids)
         centres = self.terrain.tile_center(self.levels[ids], self.types[ids])
         ground = self.terrain.height_at(centres)
+        given = getattr(worlds, "given_start", np.zeros(worlds.n_worlds, dtype=bool))
         for k, i in enumerate(ids):
+            if given[i]:  # a state given to reset is used as it is, wherever it stands
+                continue
             data = worlds.datas[i]
             data.qpos[self._xy] = centres[k]  # the start state moved onto its tile's platform
             data.qpos[self._z] += ground[k]

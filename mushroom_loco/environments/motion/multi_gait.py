@@ -122,6 +122,8 @@ class MultiGaitReference(ReferenceMotion):
         self.frame[:] = self.starts[self.gait]
 
     def on_reset(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
+        given = getattr(worlds, "given_start", None)
+        placed = []
         for i in ids:
             rng = worlds.rngs[i]
             gait = self.gait_of(self.held) if self.held is not None else int(rng.integers(self.n_gaits))
@@ -129,10 +131,11 @@ class MultiGaitReference(ReferenceMotion):
             self.local[i] = rng.integers(self.lengths[gait]) if self.rsi else 0
             self.frame[i] = self.starts[gait] + self.local[i]
             self._mark_reset(i)
-            if self.rsi:
+            if self.rsi and not (given is not None and given[i]):  # a state given to reset is used as it is
                 self._put_in_clip_state(worlds, i)
-        if self.rsi:
-            worlds.refresh(ids)
+                placed.append(i)
+        if placed:
+            worlds.refresh(np.asarray(placed))
         self._publish(worlds, ids)
 
     def after_step(self, worlds: LocoWorlds, ids: np.ndarray) -> None:

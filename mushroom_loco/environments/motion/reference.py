@@ -77,13 +77,16 @@ class ReferenceMotion(Hook):
         self._xy = layout.base_pos[:2]
 
     def on_reset(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
+        given = getattr(worlds, "given_start", None)
+        placed = []
         for i in ids:
             self.frame[i] = worlds.rngs[i].integers(self.length) if self.rsi else 0
             self._mark_reset(i)
-            if self.rsi:
+            if self.rsi and not (given is not None and given[i]):  # a state given to reset is used as it is
                 self._put_in_clip_state(worlds, i)
-        if self.rsi:
-            worlds.refresh(ids)
+                placed.append(i)
+        if placed:
+            worlds.refresh(np.asarray(placed))
         self._publish(worlds, ids)
 
     def _mark_reset(self, i: int) -> None:
