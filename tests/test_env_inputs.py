@@ -61,3 +61,20 @@ def test_huge_actions_are_clipped_and_bad_ones_refused(name):
         env.step(bad)
     with pytest.raises(ActionError, match="numbers"):
         env.step(np.full((2, n), "fast"))
+
+
+@pytest.mark.parametrize("name", ENVS)
+def test_stepping_a_finished_world_warns_once_or_raises(name):
+    env = BatchedLocoEnv(name, 2, seed=0)
+    env.reset()
+    env.core.horizon = 1  # every episode ends after one step
+    n = env.core.robot.n_joints
+    env.step(np.zeros((2, n)))
+    with pytest.warns(RuntimeWarning, match=r"worlds \[0, 1\] were stepped after their episode ended"):
+        env.step(np.zeros((2, n)))
+    env.reset(np.array([True, False]))
+    env.core.on_finished_step = "raise"
+    with pytest.raises(RuntimeError, match=r"worlds \[1\]"):
+        env.step(np.zeros((2, n)))
+    env.reset()
+    env.step(np.zeros((2, n)), mask=np.array([True, True]))  # reset worlds step without a word

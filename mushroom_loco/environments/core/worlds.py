@@ -19,6 +19,7 @@ own episode clock reaches their interval; then the observation groups are comput
 from __future__ import annotations
 
 import copy
+import warnings
 from collections import deque
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -362,6 +363,8 @@ class LocoWorlds:
         self.action[ids] = 0.0
         self.previous_action[ids] = 0.0
         self.episode_step[ids] = 0
+        self._ended = getattr(self, "_ended", np.zeros(self.n_worlds, dtype=bool))
+        self._ended[ids] = False
         self.phase[ids] = 0.0
         self.reward.reset(ids)
         for hook in self.hooks:
@@ -433,6 +436,7 @@ class LocoWorlds:
         info["timeout"] = self.episode_step >= self.horizon
         if mask is not None:
             info["timeout"] &= active
+        self._note_finished(active, absorbing | info["timeout"])
         if self.episode_sums:  # log the per-term sums of episodes that end here (fall or time-out)
             for i in np.flatnonzero(absorbing | info["timeout"]):
                 self.finished_episodes.append({name: float(s[i]) for name, s in self.episode_sums.items()})
@@ -497,6 +501,27 @@ class LocoWorlds:
         return observation(view).reshape(lead + (observation.dim,))
 
     # pieces and helpers ----------------------------------------------------------------------
+    def _note_finished(self, active: np.ndarray, ended: np.ndarray) -> None:
+        """Worlds stepped again after their episode ended (absorbing or time-out) without a reset: a
+        ``RuntimeWarning`` once per env (Gymnasium's checker does the same), or a RuntimeError when
+        ``on_finished_step`` is "raise"; "ignore" says nothing."""
+        previous = getattr(self, "_ended", None)
+        if previous is None:
+            previous = self._ended = np.zeros(self.n_worlds, dtype=bool)
+        stale = active & previous
+        policy = getattr(self, "on_finished_step", "warn")
+        if stale.any() and policy != "ignore":
+            message = (
+                f"worlds {np.flatnonzero(stale).tolist()} were stepped after their episode ended "
+                "(absorbing or time-out) without a reset; their transitions continue a finished episode"
+            )
+            if policy == "raise":
+                raise RuntimeError(message)
+            if not getattr(self, "_warned_finished", False):
+                warnings.warn(message, RuntimeWarning, stacklevel=3)
+                self._warned_finished = True
+        previous[active] = ended[active]
+
     def _check_start_state(self, k: int, state: InitialState) -> None:
         """A start state given to ``reset``: qpos (nq,) and qvel (nv,), finite, a unit-able quaternion."""
         qpos, qvel = np.asarray(state.qpos, dtype=float), np.asarray(state.qvel, dtype=float)
