@@ -48,7 +48,6 @@ class TrackingEvaluator:
         self.reference = next((h for h in core.hooks if isinstance(h, ReferenceMotion)), None)
         self.imitation_terms = tuple(core.reward.groups.get(imitation_group, {}))
         self._lin_vel = core._idx.lin_vel
-        self._z = core._z
 
     def __call__(self, agent) -> dict[str, float]:
         """Metrics of ``agent`` (its ``draw_action`` on (N, obs) batches, made deterministic here)."""
@@ -79,7 +78,8 @@ class TrackingEvaluator:
             command_sum += command[alive, 0].sum()
             if self.reference is not None:
                 target = self.reference.base_height[self.reference.scored_frame]
-                height_sq += np.sum((core.qpos[alive, self._z] - target[alive]) ** 2)
+                height = core.view().base_height  # above the ground under the base (terrain)
+                height_sq += np.sum((height[alive] - target[alive]) ** 2)
                 n_height += int(alive.sum())
             for name in terms:
                 terms[name] += info[f"reward_{name}"][alive].sum()
