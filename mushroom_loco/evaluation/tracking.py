@@ -69,7 +69,8 @@ class TrackingEvaluator:
             actions = np.asarray(agent.draw_action(obs)).reshape(n, -1)
             obs, _, absorbing, info = env.step(actions, mask=alive)
             command = core.goal[:, :2]
-            velocity = core.view().to_heading(core.qvel[:, self._lin_vel])[:, :2]
+            view = core.view()  # one view of the step for every term below
+            velocity = view.to_heading(core.qvel[:, self._lin_vel])[:, :2]
             error = np.where(alive, np.sum((velocity - command) ** 2, axis=1), np.sum(command**2, axis=1))
             vel_sq += error.sum()
             if steps_done > self.skip_steps:
@@ -78,7 +79,7 @@ class TrackingEvaluator:
             command_sum += command[alive, 0].sum()
             if self.reference is not None:
                 target = self.reference.base_height[self.reference.scored_frame]
-                height = core.view().base_height  # above the ground under the base (terrain)
+                height = view.base_height  # above the ground under the base (terrain)
                 height_sq += np.sum((height[alive] - target[alive]) ** 2)
                 n_height += int(alive.sum())
             for name in terms:

@@ -80,6 +80,12 @@ class PyBulletPhysics:
                 "the pybullet backend has a plane for ground; terrain is not built in Bullet"
             )
         self._actuator_joints = model.actuator_trnid[:, 0].copy()
+        spec_of_joint = {int(j): k for k, j in enumerate(model.joint(n).id for n in robot.joint_names)}
+        # the spec joint each actuator drives, built once for the substeps
+        outside = [k for k, j in enumerate(self._actuator_joints) if int(j) not in spec_of_joint]
+        if outside:
+            raise PyBulletBackendError(f"actuators {outside} drive joints outside the robot spec's")
+        self._spec_of_actuator = np.array([spec_of_joint[int(j)] for j in self._actuator_joints])
         self._joint_of_spec = np.array([model.joint(name).id for name in robot.joint_names])
         self._qpos_of_joint = model.jnt_qposadr[self._joint_of_spec]
         self._dof_of_joint = model.jnt_dofadr[self._joint_of_spec]
@@ -225,18 +231,16 @@ class PyBulletPhysics:
 
     def _actuator_order(self, spec_torques: np.ndarray) -> np.ndarray:
         """Spec-joint torques as the model's actuator forces (actuator k drives joint trnid[k])."""
-        by_joint = dict(zip(self._joint_of_spec.tolist(), spec_torques))
-        return np.array([by_joint.get(int(j), 0.0) for j in self._actuator_joints])
+        return np.asarray(spec_torques)[self._spec_of_actuator]
 
     def _actuator_torques(
         self, model: mujoco.MjModel, ctrl: np.ndarray, q: np.ndarray, qd: np.ndarray
     ) -> np.ndarray:
         """MuJoCo's affine actuator force gain·ctrl + b0 + b1·q + b2·q̇ (motors, position servos),
         clipped as the model clips it, per spec joint."""
-        spec_index = {int(j): k for k, j in enumerate(self._joint_of_spec)}
         torques = np.zeros(len(self._joint_ids))
         for k in range(model.nu):
-            joint = spec_index[int(self._actuator_joints[k])]
+            joint = int(self._spec_of_actuator[k])
             u = float(ctrl[k])
             if model.actuator_ctrllimited[k]:
                 u = float(np.clip(u, *model.actuator_ctrlrange[k]))
