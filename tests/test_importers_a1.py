@@ -28,6 +28,7 @@ from mushroom_loco.datasets.importers import (
     IMPORTERS,
     LEG_ORDERS,
     LOCOMUJOCO_A1_TRUNK_HEIGHT,
+    ROOT_OFFSETS,
     load_amp_motion,
     load_locomujoco_npz,
     read_amp_motion,
@@ -79,18 +80,26 @@ def write_amp_motion(
     n: int = 40,
     dt: float = FRAME_DURATION,
     flip_from: int | None = None,
+    root_offset: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    edit_joints=None,
 ) -> dict[str, np.ndarray]:
     """A motion file as AMP_for_hardware's retarget_kp_motions.py writes it; returns the truth.
 
     ``flip_from``: from this frame on the stored quaternions are negated (the files are not
     sign-standardised) and the frame before carries the writer's angular-velocity spike.
+    ``root_offset``: the stored root sits there on the trunk (the legacy files' CoM), the feet
+    relative to it. ``edit_joints(joints)`` changes the true joint angles in place first.
     """
     pos, rot, joints = true_motion(n + 1, dt)  # the writer drops the last pose (velocities need it)
+    if edit_joints is not None:
+        edit_joints(joints)
     pos[:, :2] -= pos[0, :2]
+    origin = pos.copy()
+    pos = pos + rot.as_matrix() @ np.asarray(root_offset)
     qpos = np.zeros((n + 1, A1.nq))
     qpos[:, 3] = 1.0
     qpos[:, 7:] = joints
-    toe = site_positions(qpos)  # identity base: trunk-frame feet
+    toe = site_positions(qpos) - np.asarray(root_offset)  # identity base: trunk-frame feet from the root
     slot = [legs.index(name.split("_")[0]) for name in A1.joint_names]  # file slot of each joint's leg
     file_joints = np.empty_like(joints)
     for j, name in enumerate(A1.joint_names):
@@ -129,7 +138,13 @@ def write_amp_motion(
         "Frames": [[round(float(v), 5) for v in frame] for frame in frames],
     }
     path.write_text(json.dumps(motion, indent=1))
-    return {"pos": pos[:-1], "quat_xyzw": rot.as_quat()[:-1], "joints": joints[:-1], "toe": toe[:-1]}
+    return {
+        "pos": pos[:-1],
+        "origin": origin[:-1],
+        "quat_xyzw": rot.as_quat()[:-1],
+        "joints": joints[:-1],
+        "toe": toe[:-1],
+    }
 
 
 def edit_motion(src: Path, dst: Path, edit) -> Path:
@@ -177,6 +192,44 @@ def test_amp_wrong_leg_order_fails_forward_kinematics(tmp_path):
     # Measured: a foot read from another leg misses by 0.26 m (left/right) to 0.45 m; FK tolerance 0.03.
     ds = load_amp_motion(path, leg_order="FL FR RL RR")
     assert ds.metadata["amp_for_hardware"]["leg_order"] == ["FL", "FR", "RL", "RR"]
+
+
+def test_amp_legacy_root_at_the_trunk_com_is_read_as_the_com(tmp_path):
+    """mocap_motions/ and hopturn/ store the A1 URDF's trunk CoM as the root: read as an origin every
+    foot misses by the constant 1.29 cm; read as the CoM the base and the feet come back exact."""
+    path = tmp_path / "legacy_trot.txt"
+    truth = write_amp_motion(path, LEG_ORDERS["pybullet"], root_offset=ROOT_OFFSETS["com"])
+    ds = load_amp_motion(path)
+    meta = ds.metadata["amp_for_hardware"]
+    assert meta["root"] == "com" and meta["leg_order"] == list(LEG_ORDERS["pybullet"])
+    assert meta["fk_error_max"] < 5e-5
+    np.testing.assert_allclose(ds.qpos[:, :3], truth["origin"], atol=2e-5)
+    assert np.linalg.norm(site_positions(ds.qpos) - ds.feet_pos, axis=-1).max() < 5e-5
+    as_origin = load_amp_motion(path, root="origin")
+    miss = as_origin.metadata["amp_for_hardware"]["fk_error_median"]
+    assert miss == pytest.approx(np.linalg.norm(ROOT_OFFSETS["com"]), abs=1e-3)  # 0.0129 m
+    # A file of the trunk origin stays read as the origin.
+    write_amp_motion(tmp_path / "a1.txt")
+    assert load_amp_motion(tmp_path / "a1.txt").metadata["amp_for_hardware"]["root"] == "origin"
+    with pytest.raises(DatasetError, match="'auto' or one of") as err:
+        load_amp_motion(path, root="pelvis")
+    assert err.value.field == "root"
+
+
+def test_amp_joint_past_its_range_is_kept_reported_and_warned(tmp_path):
+    path = tmp_path / "knee.txt"
+    calf = A1.joint_names.index("FR_calf_joint")
+    low = A1.joint_ranges[calf][0]
+
+    def past_the_stop(joints):  # the knee swings up to 0.27 rad beyond its stop, as a legacy file's
+        joints[:, calf] += low - 0.27 - joints[:-1, calf].min()
+
+    truth = write_amp_motion(path, edit_joints=past_the_stop)
+    with pytest.warns(UserWarning, match=r"FR_calf_joint leaves its range .* by up to 0\.27"):
+        ds = load_amp_motion(path)
+    excess = ds.metadata["amp_for_hardware"]["joint_limit_excess"]
+    assert excess["FR_calf_joint"] == pytest.approx(0.27, abs=1e-4)
+    np.testing.assert_allclose(ds.qpos[:, 7 + calf], truth["joints"][:, calf], atol=6e-6)  # kept, not clipped
 
 
 def test_amp_resample_and_round_trip(tmp_path):

@@ -59,13 +59,14 @@ def main(argv: list[str], prog: str) -> int:
     report = []
     for path, out in zip(args.files, outputs):
         importer = importers.get(_format_of(path, args.format, importers))
-        report.append(convert(importer, path, out, options))
+        report.append(convert(importer, path, out, options, guessed=args.format == "auto"))
     print(json.dumps(report if len(report) > 1 else report[0], indent=2))
     return 0
 
 
-def convert(importer, path: Path, out: Path, options: dict) -> dict:
-    """Import ``path``, write it to ``out`` (``save_dataset`` validates) and read it back."""
+def convert(importer, path: Path, out: Path, options: dict, guessed: bool = False) -> dict:
+    """Import ``path``, write it to ``out`` (``save_dataset`` validates) and read it back; ``guessed``:
+    the importer was picked by the file's suffix, so a failure says how to pick another."""
     from mushroom_loco.datasets import DatasetError, load_dataset, save_dataset
 
     if not path.is_file():
@@ -75,7 +76,13 @@ def convert(importer, path: Path, out: Path, options: dict) -> dict:
         written = save_dataset(dataset, out)
         load_dataset(written)  # what was written validates on reading, too
     except (DatasetError, TypeError) as err:
-        raise CommandError(f"{path} ({importer.name}): {err}") from None
+        hint = ""
+        if guessed and "--format" not in str(err):
+            hint = (
+                f" (the importer {importer.name!r} was guessed from the suffix {path.suffix}; "
+                "another format: pass --format NAME, see --list)"
+            )
+        raise CommandError(f"{path} ({importer.name}): {err}{hint}") from None
     return {
         "path": str(written),
         "source": str(path),

@@ -89,6 +89,10 @@ def load_dataset(
 ) -> TrajectoryDataset:
     """Read a dataset file and :func:`validate` it (against ``robot`` / ``frequency`` when given).
 
+    Without ``robot`` the file's own ``metadata.robot`` is looked up among mushroom_loco's robots and
+    the data checked against it (joint names, widths); a name that is not one of them is refused —
+    pass the :class:`~mushroom_loco.robots.RobotSpec` of a robot of your own.
+
     Raises FileNotFoundError if ``path`` does not exist and :class:`DatasetError` for
     anything unreadable or malformed (``.field`` says which key).
     """
@@ -120,8 +124,24 @@ def load_dataset(
         action_mode=action_mode,
         **{name: raw[name] for name in ROW_ARRAYS if name in raw},
     )
+    if robot is None:
+        robot = _registered_robot(dataset.robot, path)
     validate(dataset, robot=robot, frequency=frequency, velocity_tolerance=velocity_tolerance)
     return dataset
+
+
+def _registered_robot(name: Any, path: Path) -> RobotLike:
+    from mushroom_loco.registry import UnknownNameError
+    from mushroom_loco.robots import get_robot
+
+    try:
+        return get_robot(name)
+    except UnknownNameError as err:
+        raise DatasetError(
+            "metadata.robot",
+            f"{path} was recorded for robot {name!r}, not a robot of mushroom_loco ({err}); to load data "
+            "of a robot of your own pass its RobotSpec as robot=",
+        ) from None
 
 
 def _write_npz(f, arrays: dict[str, np.ndarray]) -> None:
@@ -136,6 +156,17 @@ def _write_npz(f, arrays: dict[str, np.ndarray]) -> None:
 
 
 def _read_npz(path: Path) -> dict[str, np.ndarray]:
+    return read_npz_arrays(path)
+
+
+def read_npz_arrays(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
+    """Every array of an ``.npz`` file by name, read without pickle.
+
+    Each member's ``.npy`` header is checked against the member's stored size before any array is
+    allocated: a header that claims more data than the file holds (damage, or a crafted file) is a
+    :class:`DatasetError` naming the key, never a ``MemoryError`` inside numpy.
+    """
+    path = Path(path)
     try:
         loaded = np.load(path, allow_pickle=False)
     except (zipfile.BadZipFile, ValueError, OSError, EOFError) as err:
@@ -146,14 +177,47 @@ def _read_npz(path: Path) -> dict[str, np.ndarray]:
     with loaded as npz:
         for key in npz.files:
             try:
+                _check_member_size(npz.zip, key, path)
                 out[key] = npz[key]
             except ValueError as err:  # object arrays need pickle, which is refused
+                if isinstance(err, DatasetError):
+                    raise
                 raise DatasetError(
                     key, f"cannot read {key!r} without pickle ({err}); store plain arrays"
                 ) from None
             except (zipfile.BadZipFile, zlib.error, OSError, EOFError, KeyError) as err:
                 raise DatasetError("file", f"{path} is corrupt: cannot read {key!r} ({err})") from None
     return out
+
+
+def _check_member_size(archive: zipfile.ZipFile, key: str, path: Path) -> None:
+    """Refuse a member whose ``.npy`` header claims more bytes than the member holds."""
+    name = key if key in archive.namelist() else f"{key}.npy"
+    info = archive.getinfo(name)
+    with archive.open(info) as member:
+        try:
+            version = np.lib.format.read_magic(member)
+            if version == (1, 0):
+                shape, _, dtype = np.lib.format.read_array_header_1_0(member, max_header_size=10_000)
+            elif version == (2, 0):
+                shape, _, dtype = np.lib.format.read_array_header_2_0(member, max_header_size=10_000)
+            else:
+                return  # a newer header layout: numpy's own reader checks it
+        except ValueError as err:
+            raise DatasetError(
+                key, f"{path}: the header of {key!r} is not a valid .npy header ({err})"
+            ) from None
+        header_bytes = member.tell()
+    if dtype.hasobject:
+        return  # refused as needing pickle when read
+    claimed = int(np.prod(shape, dtype=object)) * dtype.itemsize
+    held = info.file_size - header_bytes
+    if claimed > held:
+        raise DatasetError(
+            key,
+            f"{path}: the header of {key!r} claims shape {tuple(shape)} of {dtype} ({claimed} bytes) but "
+            f"the file holds {held} bytes for it: damaged or not written by save_dataset",
+        )
 
 
 def _split_points_from_file(raw: dict[str, np.ndarray], path: Path) -> np.ndarray:

@@ -20,7 +20,14 @@ from typing import Any
 
 _EXPORTS = {
     "apex": ("APEX_COLUMNS", "load_apex_csv", "read_apex_columns"),
-    "amp_for_hardware": ("AMP_COLUMNS", "AMP_FIELDS", "LEG_ORDERS", "load_amp_motion", "read_amp_motion"),
+    "amp_for_hardware": (
+        "AMP_COLUMNS",
+        "AMP_FIELDS",
+        "LEG_ORDERS",
+        "ROOT_OFFSETS",
+        "load_amp_motion",
+        "read_amp_motion",
+    ),
     "lafan1": ("LAFAN1_COLUMNS", "LAFAN1_JOINTS", "load_lafan1_csv", "read_lafan1_csv"),
     "locomujoco": (
         "G1_ARM_JOINTS",

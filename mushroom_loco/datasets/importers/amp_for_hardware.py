@@ -24,6 +24,14 @@ A file is a JSON object: ``FrameDuration`` (s), ``LoopMode`` ("Wrap"), ``MotionW
 ``toe_vel_local``   49-60  forward difference of ``toe_pos_local``
 ==================  =====  ============================================================================
 
+The root is not the same in every folder either: ``mocap_motions_a1/`` stores the trunk origin, the
+legacy ``mocap_motions/`` and ``hopturn/`` the trunk's centre of mass (PyBullet reports a base
+link's inertial frame) of the Unitree A1 URDF, (0.012728, 0.002186, 0.000515) m in the trunk frame,
+and their ``toe_pos_local`` are relative to it — read as an origin, every foot misses by that
+constant 1.29 cm. ``root="auto"`` picks the reading whose FK fits, ``"com"`` subtracts the offset.
+Joint angles past the robot's range (a legacy knee 0.27 rad beyond its stop) are kept as the file
+has them, reported in the metadata and warned about.
+
 The leg order is not in the file: ``mocap_motions_a1/`` uses Isaac Gym's FL, FR, RL, RR; the
 legacy ``mocap_motions/`` and ``hopturn/`` use PyBullet's FR, FL, RR, RL (their loader reordered
 them). ``leg_order="auto"`` lets forward kinematics decide: only the right order puts our model's
@@ -45,6 +53,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -103,6 +112,12 @@ LEG_ORDERS: dict[str, tuple[str, ...]] = {
 }
 """Leg order of the 4 leg slots in the known files, by the simulator that wrote them."""
 LEG_PARTS = ("hip", "thigh", "calf")
+ROOT_OFFSETS: dict[str, tuple[float, float, float]] = {
+    "origin": (0.0, 0.0, 0.0),  # mocap_motions_a1/: the trunk origin
+    "com": (0.012728, 0.002186, 0.000515),  # mocap_motions/, hopturn/: the A1 URDF's trunk CoM
+}
+"""Where the file's root sits in the trunk frame, by reading (m)."""
+JOINT_LIMIT_TOLERANCE = 0.01  # rad past a joint's range before a warning (the files round to 1e-5)
 
 REQUIRED_KEYS = ("FrameDuration", "Frames")
 FK_TOLERANCE = 0.03  # m, worst foot; mocap_motions_a1 < 1e-4, legacy ~0.013, a wrong leg order >= 0.26
@@ -203,6 +218,7 @@ def load_amp_motion(
     leg_order: str | tuple[str, ...] = "auto",
     fk_tolerance: float = FK_TOLERANCE,
     source: str | None = None,
+    root: str = "auto",
 ) -> TrajectoryDataset:
     """Read an AMP_for_hardware motion as a validated dataset (see the module docstring).
 
@@ -216,6 +232,8 @@ def load_amp_motion(
         fk_tolerance (float, 0.03): worst allowed distance (m) between our FK of the imported joints and
             the file's ``toe_pos_local``; a larger miss means a wrong robot or layout.
         source (str, None): ``metadata["source"]``; None names the file and its licence.
+        root ("auto", "origin" or "com"): where the file's root sits on the trunk (``ROOT_OFFSETS``);
+            "auto" picks the reading whose FK fits the file's foot positions best.
     """
     path = Path(path)
     spec = resolve_robot(robot)
@@ -223,13 +241,17 @@ def load_amp_motion(
     file_frequency = 1.0 / motion.frame_duration
     model = mujoco.MjModel.from_xml_path(str(spec.mjcf_path))
 
-    errors = {legs: _fk_errors(spec, model, motion, legs) for legs in _candidate_orders(leg_order)}
-    order = min(errors, key=lambda legs: float(np.median(errors[legs])))
-    fk_error = errors[order]
+    errors = {
+        (legs, reading): _fk_errors(spec, model, motion, legs, ROOT_OFFSETS[reading])
+        for legs in _candidate_orders(leg_order)
+        for reading in _candidate_roots(root)
+    }
+    order, reading = min(errors, key=lambda key: float(np.median(errors[key])))
+    fk_error = errors[order, reading]
     if fk_error.max() > fk_tolerance:
         tried = "; ".join(
-            f"{_order_label(legs)}: max {e.max():.4f} m, median {np.median(e):.4f} m"
-            for legs, e in errors.items()
+            f"{_order_label(legs)}, root at the {name}: max {e.max():.4f} m, median {np.median(e):.4f} m"
+            for (legs, name), e in errors.items()
         )
         worst = int(np.unravel_index(np.argmax(fk_error), fk_error.shape)[0])
         raise DatasetError(
@@ -241,14 +263,16 @@ def load_amp_motion(
 
     quat = _unit_quaternions(motion.block("root_rot"), path)
     root_pos = motion.block("root_pos")
+    rotation = Rotation.from_quat(wxyz_to_xyzw(quat)).as_matrix()
+    base_pos = root_pos - rotation @ np.asarray(ROOT_OFFSETS[reading])
     joints = motion.block("joint_pos")[:, _joint_columns(spec, order)]
-    qpos = np.concatenate([root_pos, quat, joints], axis=1)
+    limit_excess = _joint_limit_excess(spec, joints, path)
+    qpos = np.concatenate([base_pos, quat, joints], axis=1)
     split_points = np.array([0, len(qpos)], dtype=np.int64)
     velocity_mismatch = _check_file_velocities(motion, quat, path)
 
     toe = motion.block("toe_pos_local")[:, _foot_columns(spec, order)]
     toe = toe.reshape(len(qpos), len(spec.feet), 3)
-    rotation = Rotation.from_quat(wxyz_to_xyzw(quat)).as_matrix()
     feet_pos = root_pos[:, None, :] + np.einsum("nij,nkj->nki", rotation, toe)
 
     folder = path.parent.name
@@ -271,6 +295,8 @@ def load_amp_motion(
                 "loop_mode": motion.loop_mode,
                 "motion_weight": motion.motion_weight,
                 "leg_order": list(order),
+                "root": reading,
+                "joint_limit_excess": limit_excess,
                 "fk_error_max": float(fk_error.max()),
                 "fk_error_median": float(np.median(fk_error)),
                 "file_velocity_mismatch": velocity_mismatch,
@@ -309,6 +335,33 @@ def _candidate_orders(leg_order: str | tuple[str, ...]) -> list[tuple[str, ...]]
             f"got {leg_order!r}",
         )
     return [legs]
+
+
+def _candidate_roots(root: str) -> list[str]:
+    if root == "auto":
+        return list(ROOT_OFFSETS)
+    if root not in ROOT_OFFSETS:
+        raise DatasetError("root", f"expected 'auto' or one of {sorted(ROOT_OFFSETS)}, got {root!r}")
+    return [root]
+
+
+def _joint_limit_excess(spec: RobotSpec, joints: np.ndarray, path: Path) -> dict[str, float]:
+    """Largest angle (rad) by which each joint leaves the robot's range, for the joints that do; warns
+    past ``JOINT_LIMIT_TOLERANCE`` (the data is kept: clipping would move the file's feet)."""
+    low, high = np.asarray(spec.joint_ranges).T
+    excess = np.maximum(np.maximum(joints - high, low - joints), 0.0)
+    worst = excess.max(axis=0)
+    out = {name: float(worst[j]) for j, name in enumerate(spec.joint_names) if worst[j] > 0.0}
+    if worst.max() > JOINT_LIMIT_TOLERANCE:
+        j = int(np.argmax(worst))
+        frames = int(np.count_nonzero(excess[:, j] > JOINT_LIMIT_TOLERANCE))
+        warnings.warn(
+            f"{path}: {spec.joint_names[j]} leaves its range [{low[j]:.3f}, {high[j]:.3f}] rad by up to "
+            f"{worst[j]:.3f} rad (frame {int(np.argmax(excess[:, j]))}, {frames} frames); kept as the file "
+            "has it (metadata amp_for_hardware.joint_limit_excess)",
+            stacklevel=3,
+        )
+    return out
 
 
 def _order_label(legs: tuple[str, ...]) -> str:
@@ -358,9 +411,14 @@ def _check_quadruped(spec: RobotSpec) -> None:
 
 
 def _fk_errors(
-    spec: RobotSpec, model: mujoco.MjModel, motion: AmpMotion, order: tuple[str, ...]
+    spec: RobotSpec,
+    model: mujoco.MjModel,
+    motion: AmpMotion,
+    order: tuple[str, ...],
+    root_offset: tuple[float, float, float] = (0.0, 0.0, 0.0),
 ) -> np.ndarray:
-    """(N, 4) distance between our FK (trunk frame) and the file's toe_pos_local, legs read in ``order``."""
+    """(N, 4) distance between our FK (trunk frame) and the file's toe_pos_local, legs read in ``order``,
+    the file's root at ``root_offset`` on the trunk."""
     n = len(motion.frames)
     qpos = np.zeros((n, spec.nq))
     qpos[:, 3] = 1.0  # identity base: site positions are trunk-frame positions
@@ -368,7 +426,8 @@ def _fk_errors(
     view = StateView(StateLayout.from_model(model, spec), spec, model, qpos, np.zeros((n, spec.nv)))
     fk = view.site_positions(spec.feet)
     toe = motion.block("toe_pos_local")[:, _foot_columns(spec, order)]
-    return np.linalg.norm(fk - toe.reshape(n, len(spec.feet), 3), axis=-1)
+    toe = toe.reshape(n, len(spec.feet), 3) + np.asarray(root_offset)
+    return np.linalg.norm(fk - toe, axis=-1)
 
 
 def _check_file_velocities(motion: AmpMotion, quat: np.ndarray, path: Path) -> dict[str, float]:

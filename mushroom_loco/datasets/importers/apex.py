@@ -89,10 +89,19 @@ def read_apex_columns(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
     ``field`` is the offending column (or ``"header"`` / ``"file"``).
     """
     path = Path(path)
-    with path.open(newline="", encoding="utf-8") as f:
-        rows = [row for row in csv.reader(f) if row]
+    try:
+        with path.open(newline="", encoding="utf-8") as f:
+            rows = [row for row in csv.reader(f) if row]
+    except UnicodeDecodeError as err:
+        raise DatasetError("file", f"{path} is not a UTF-8 text file ({err}); expected an APEX CSV") from None
     if not rows:
         raise DatasetError("header", f"{path} is empty; expected the header line {','.join(APEX_COLUMNS)}")
+    if _all_numbers(rows[0]):
+        raise DatasetError(
+            "header",
+            f"{path} has no header line (its first row is {len(rows[0])} numbers); an APEX CSV starts with "
+            f"{','.join(APEX_COLUMNS[:3])},...{_headerless_hint(len(rows[0]))}",
+        )
     names = _check_header([name.strip() for name in rows[0]], path)
     n_cols = len(names)
     if len(rows) == 1:
@@ -118,6 +127,23 @@ def read_apex_columns(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
                 raise DatasetError(names[j], f"data row {i} of {path}: {text!r} is not finite")
             values[i, j] = value
     return {name: values[:, j] for j, name in enumerate(names)}
+
+
+def _all_numbers(row: list[str]) -> bool:
+    try:
+        [float(cell) for cell in row]
+    except ValueError:
+        return False
+    return True
+
+
+def _headerless_hint(n_columns: int) -> str:
+    """Point a headerless file at the importer that reads it (LAFAN1's G1 CSVs have 36 columns)."""
+    from mushroom_loco.datasets.importers.lafan1 import N_COLUMNS as LAFAN1_COLUMNS
+
+    if n_columns == LAFAN1_COLUMNS:
+        return f"; {n_columns} columns without a header is a LAFAN1 G1 motion: use --format lafan1"
+    return "; for another format pass --format (mushroom-loco import --list)"
 
 
 def _check_header(header: list[str], path: Path) -> list[str]:
@@ -171,7 +197,9 @@ def load_apex_csv(
     split_points = np.cumsum([0] + [b - a for a, b in kept]).astype(np.int64)
 
     quat = continuous_quaternions(
-        xyzw_to_wxyz(np.stack([columns[f"quat_{c}"] for c in "xyzw"], axis=1))[rows], split_points
+        xyzw_to_wxyz(np.stack([columns[f"quat_{c}"] for c in "xyzw"], axis=1))[rows],
+        split_points,
+        name="quat_x..quat_w",
     )
     joints = np.stack([columns[column] for column in _joint_columns(spec)], axis=1)[rows]
     qpos = np.concatenate([base_pos[rows], quat, joints], axis=1)

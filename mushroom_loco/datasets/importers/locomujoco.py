@@ -67,8 +67,6 @@ from __future__ import annotations
 
 import math
 import os
-import zipfile
-import zlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -80,6 +78,7 @@ from scipy.spatial.transform import Rotation
 from mushroom_loco.datasets.format import FORMAT_VERSION, DatasetError, TrajectoryDataset
 from mushroom_loco.datasets.importers.amp_for_hardware import resolve_robot
 from mushroom_loco.datasets.importers.motion_math import central_velocity, continuous_quaternions
+from mushroom_loco.datasets.io import read_npz_arrays
 from mushroom_loco.datasets.resampling import resample
 from mushroom_loco.datasets.validation import validate
 from mushroom_loco.kinematics.layout import StateLayout
@@ -152,23 +151,7 @@ _OLD_ANKLE_FRAME = 2 * math.atan2(-0.0801788, 0.99678)  # left_ankle_pitch_link 
 
 def read_locomujoco_npz(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
     """Every array of the file, read without pickle; an unreadable file is a :class:`DatasetError`."""
-    path = Path(path)
-    try:
-        archive = np.load(path, allow_pickle=False)
-    except (zipfile.BadZipFile, ValueError, OSError, EOFError) as err:
-        raise DatasetError("file", f"{path} is not a readable .npz archive ({err})") from None
-    if not isinstance(archive, np.lib.npyio.NpzFile):
-        raise DatasetError("file", f"{path} holds a single array, expected an .npz of named arrays")
-    out = {}
-    with archive:
-        for key in archive.files:
-            try:
-                out[key] = archive[key]
-            except ValueError as err:
-                raise DatasetError(key, f"{path}: cannot read {key!r} without pickle ({err})") from None
-            except (zipfile.BadZipFile, zlib.error, OSError, EOFError) as err:
-                raise DatasetError("file", f"{path} is corrupt: cannot read {key!r} ({err})") from None
-    return out
+    return read_npz_arrays(path)
 
 
 def load_locomujoco_npz(

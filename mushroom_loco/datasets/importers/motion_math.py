@@ -5,12 +5,30 @@ from __future__ import annotations
 
 import numpy as np
 
+from mushroom_loco.datasets.format import DatasetError
 from mushroom_loco.datasets.validation import finite_difference_velocity
 
+# Below this norm a stored orientation is not a rounded unit quaternion but a missing one (zeros).
+MIN_QUATERNION_NORM = 0.5
 
-def continuous_quaternions(quat: np.ndarray, split_points: np.ndarray) -> np.ndarray:
-    """Unit quaternions, w >= 0 on each trajectory's first row, then no sign flip from row to row."""
-    quat = quat / np.linalg.norm(quat, axis=1, keepdims=True)
+
+def continuous_quaternions(
+    quat: np.ndarray, split_points: np.ndarray, name: str = "qpos.quaternion"
+) -> np.ndarray:
+    """Unit quaternions, w >= 0 on each trajectory's first row, then no sign flip from row to row.
+
+    A row whose norm is not finite or below ``MIN_QUATERNION_NORM`` is a :class:`DatasetError` on
+    ``name`` (the file's quaternion columns) giving the row, not NaNs found later.
+    """
+    norms = np.linalg.norm(quat, axis=1)
+    bad = np.flatnonzero(~np.isfinite(norms) | (norms < MIN_QUATERNION_NORM))
+    if bad.size:
+        raise DatasetError(
+            name,
+            f"row {int(bad[0])} has a quaternion of norm {norms[bad[0]]:.3g}, expected a unit quaternion "
+            f"({bad.size} rows off)",
+        )
+    quat = quat / norms[:, None]
     for a, b in zip(split_points[:-1], split_points[1:]):
         if quat[a, 0] < 0.0:
             quat[a] = -quat[a]

@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from mushroom_loco.datasets.format import TrajectoryDataset
+from mushroom_loco.datasets.format import DatasetError, TrajectoryDataset
 from mushroom_loco.datasets.importers.amp_for_hardware import load_amp_motion, resolve_robot
 from mushroom_loco.datasets.importers.apex import load_apex_csv
 from mushroom_loco.datasets.importers.lafan1 import load_lafan1_csv
@@ -49,7 +49,21 @@ class Importer:
                 f"importer {self.name!r} takes the options {', '.join(self.options)}; "
                 f"got {', '.join(unknown)}"
             )
+        if "frequency" in options:
+            _check_frequency(options["frequency"])
         return self.load(path, **options)
+
+
+def _check_frequency(frequency: Any) -> None:
+    """The common ``frequency`` option: None (keep the file's rate) or a positive, finite number of Hz."""
+    if frequency is None:
+        return
+    if isinstance(frequency, bool) or not isinstance(frequency, (int, float)) or not math.isfinite(frequency):
+        raise DatasetError(
+            "frequency", f"expected a number of Hz to resample to (or None), got {frequency!r}"
+        )
+    if frequency <= 0:
+        raise DatasetError("frequency", f"expected a rate > 0 Hz, got {frequency!r}")
 
 
 def load_apex(
