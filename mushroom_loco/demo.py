@@ -21,6 +21,8 @@ import sys
 import time
 from pathlib import Path
 
+from mushroom_loco.utils.command_line import output_location
+
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 from mushroom_loco.algorithms import GAILfO  # noqa: E402
@@ -41,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--out", type=Path, default=Path("outputs/demo"))
+    parser.add_argument("--out", type=output_location, default=Path("outputs/demo"))
     parser.add_argument("--epochs", type=int, default=6)
     parser.add_argument("--steps-per-epoch", type=int, default=20_000)
     parser.add_argument("--seeds", type=int, default=2)

@@ -204,3 +204,28 @@ def test_bad_cli_numbers_are_refused_where_they_are_parsed(argv, option, capsys)
     assert exit_.value.code == 2
     err = capsys.readouterr().err
     assert f"argument {option}" in err and "expected" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    "argv, option",
+    [
+        (["generate", "--out", "{file}/x.npz"], "--out"),
+        (["generate", "--out", "{folder}"], "--out"),
+        (["import", "motion.csv", "--out", "{file}/o.npz"], "--out"),
+        (["play", "go2_trot", "--video", "{folder}"], "--video"),
+        (["export", "go2_trot", "--onnx", "--out", "{file}/p.onnx"], "--out"),
+    ],
+)
+def test_output_paths_that_cannot_be_written_are_refused_where_they_are_parsed(
+    tmp_path, argv, option, capsys
+):
+    from mushroom_loco.cli.main import main as cli
+
+    (tmp_path / "a_file").write_text("x")
+    argv = [a.format(file=tmp_path / "a_file", folder=tmp_path) for a in argv]
+    with pytest.raises(SystemExit) as exit_:
+        cli(argv)
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert f"argument {option}" in err and "Traceback" not in err
+    assert "is a file, not a folder" in err or "is a folder" in err

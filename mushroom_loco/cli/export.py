@@ -6,9 +6,9 @@ finished run into the package's model zoo (``python -m mushroom_loco.zoo.export`
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from mushroom_loco.cli.common import CommandError, HelpFormatter
+from mushroom_loco.utils.command_line import output_file
 
 
 def build_parser(prog: str) -> argparse.ArgumentParser:
@@ -20,7 +20,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     what.add_argument("--onnx", action="store_true", help="write the policy as ONNX")
     what.add_argument("--zoo", metavar="NAME", help="put the run into the model zoo under NAME")
     parser.add_argument(
-        "--out", type=Path, help="the ONNX file (default: <source>.onnx beside the agent file)"
+        "--out", type=output_file, help="the ONNX file (default: <source>.onnx beside the agent file)"
     )
     parser.add_argument("--description", default="", help="the zoo card's description (with --zoo)")
     return parser
@@ -48,10 +48,6 @@ def main(argv: list[str], prog: str) -> int:
     from mushroom_loco.deployment.onnx_policy import export_onnx
 
     out = args.out or source.agent_path.with_suffix(".onnx")
-    if out.exists() and out.is_dir():
-        raise CommandError(f"--out {out} is a folder; give the ONNX file's path")
-    if any(parent.exists() and not parent.is_dir() for parent in out.parents):
-        raise CommandError(f"--out {out}: a parent of it is a file, not a folder")
     try:
         agent = BatchedPPO.load(source.agent_path)
     except CheckpointError as err:

@@ -9,6 +9,7 @@ import json
 from pathlib import Path
 
 from mushroom_loco.cli.common import CommandError, HelpFormatter, parse_key_values
+from mushroom_loco.utils.command_line import output_location
 
 REGISTRY_MODULE = "mushroom_loco.datasets.importers.registry"
 
@@ -23,7 +24,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     parser.add_argument("files", nargs="*", type=Path, metavar="FILE", help="motion files to convert")
     parser.add_argument(
         "--out",
-        type=Path,
+        type=output_location,
         help="dataset file (.npz) for one FILE, or a folder (one <stem>.npz per FILE); required to convert",
     )
     parser.add_argument(

@@ -14,7 +14,7 @@ import os
 from pathlib import Path
 
 from mushroom_loco.cli.common import CommandError, HelpFormatter, has_display, parse_key_values
-from mushroom_loco.utils.command_line import bounded, positive_int
+from mushroom_loco.utils.command_line import bounded, output_file, positive_int
 
 FRAME_SIZE = bounded(int, 16, 4096)  # pixels of a video frame side
 
@@ -32,7 +32,7 @@ def build_parser(prog: str) -> argparse.ArgumentParser:
     parser.add_argument("--env", help="env name (default: env_name of the config.json beside the checkpoint)")
     parser.add_argument(
         "--video",
-        type=Path,
+        type=output_file,
         nargs="?",
         const=Path("play.mp4"),
         help="write this MP4 instead of opening the viewer (bare --video: play.mp4, also without a display)",

@@ -18,6 +18,8 @@ import json
 import sys
 from pathlib import Path
 
+from mushroom_loco.utils.command_line import output_file
+
 ENGINES = ("mujoco", "pybullet")
 NOMINAL = {"randomization": None, "pushes": False}  # the robot as specified, undisturbed
 
@@ -69,7 +71,7 @@ def main(argv: list[str] | None = None, prog: str | None = None) -> int:
     parser.add_argument("--worlds", type=int, default=8)
     parser.add_argument("--steps", type=int, default=500, help="control steps per episode (10 s at 50 Hz)")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--json", type=Path, help="also write the metrics here")
+    parser.add_argument("--json", type=output_file, help="also write the metrics here")
     args = parser.parse_args(argv)
     if args.worlds < 1 or args.steps < 1:
         parser.error(f"--worlds and --steps must be >= 1, got {args.worlds} and {args.steps}")

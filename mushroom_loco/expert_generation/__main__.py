@@ -9,7 +9,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 
 import numpy as np
 
@@ -33,12 +32,13 @@ def parse_args(
         HelpFormatter,
         bounded,
         nonnegative_float,
+        output_file,
         positive_float,
         positive_int,
     )
 
     parser = argparse.ArgumentParser(prog=prog, description=__doc__, formatter_class=HelpFormatter)
-    parser.add_argument("--out", type=Path, required=True, help="dataset file (.npz) to write")
+    parser.add_argument("--out", type=output_file, required=True, help="dataset file (.npz) to write")
     parser.add_argument("--robot", default="a1", help=", ".join(ROBOTS.names()))
     parser.add_argument("--backend", default="mujoco", help=", ".join(BACKENDS.names()))
     parser.add_argument("--gait", default="trot", help=", ".join(GAITS.names()))

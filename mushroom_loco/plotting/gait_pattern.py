@@ -29,6 +29,7 @@ from mushroom_loco.environments.motion.multi_gait import MultiGaitReference
 from mushroom_loco.kinematics.layout import StateLayout
 from mushroom_loco.kinematics.view import StateView
 from mushroom_loco.robots import get_robot
+from mushroom_loco.utils.command_line import output_file
 from mushroom_loco.utils.files import atomic_path
 
 # pairs of legs by how they are placed (the leg prefix of a foot name: F/R front or rear, R/L side)
@@ -217,7 +218,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--agent", type=Path, required=True, help="a BatchedPPO checkpoint (agent_best.pt)")
     parser.add_argument("--env_name", default="UnitreeGo2.gaits")
-    parser.add_argument("--out", type=Path, default=Path("gait_pattern.png"))
+    parser.add_argument("--out", type=output_file, default=Path("gait_pattern.png"))
     parser.add_argument("--n_steps", type=int, default=150)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--pd_law", default="python", help="the PD law the agent was trained with")

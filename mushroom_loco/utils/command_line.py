@@ -84,3 +84,30 @@ def bounded(kind: type, low: float | None = None, high: float | None = None, low
 positive_int = bounded(int, 1)
 positive_float = bounded(float, 0.0, low_open=True)
 nonnegative_float = bounded(float, 0.0)
+
+
+def _blocked_by_a_file(path: Path) -> Path | None:
+    """The first existing parent of ``path`` that is a file (its folder cannot be made), if any."""
+    for parent in reversed(path.parents):
+        if parent.exists() and not parent.is_dir():
+            return parent
+    return None
+
+
+def output_file(text: str) -> Path:
+    """An argparse ``type`` for a file to write: not a folder, and no parent of it a file, so that the
+    mistake is refused where it is parsed (the option named), not after the work as a traceback."""
+    path = Path(text)
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} is a folder; expected the path of a file to write")
+    if (blocker := _blocked_by_a_file(path)) is not None:
+        raise argparse.ArgumentTypeError(f"cannot write {text}: {blocker} is a file, not a folder")
+    return path
+
+
+def output_location(text: str) -> Path:
+    """An argparse ``type`` for a file or a folder to write into: no parent of it a file."""
+    path = Path(text)
+    if (blocker := _blocked_by_a_file(path)) is not None:
+        raise argparse.ArgumentTypeError(f"cannot write into {text}: {blocker} is a file, not a folder")
+    return path

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
 from mushroom_loco.datasets import save_dataset
+from mushroom_loco.utils.command_line import output_file, output_location
 
 from .library import CLIP_PLANS
 from .report import clip_report, markdown_table
@@ -19,10 +19,10 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--out", type=Path, required=True, help="folder for the <name>.npz clips")
+    parser.add_argument("--out", type=output_location, required=True, help="folder for the <name>.npz clips")
     parser.add_argument("--names", nargs="*", default=None, help=f"subset of {sorted(CLIP_PLANS)}")
     parser.add_argument("--rate", type=float, default=30.0, help="output rate (Hz)")
-    parser.add_argument("--json", type=Path, default=None, help="also write the check numbers here")
+    parser.add_argument("--json", type=output_file, default=None, help="also write the check numbers here")
     args = parser.parse_args(argv)
     names = args.names or list(CLIP_PLANS)
     rows = []
