@@ -99,8 +99,10 @@ def test_the_export_command_names_what_is_wrong(tmp_path, capsys):
     assert cli(["export", str(tmp_path / "bad.pt"), "--onnx"]) == 2
     assert "bad.pt is not a readable agent checkpoint" in capsys.readouterr().err
     (tmp_path / "file").write_text("")
-    assert cli(["export", "go2_trot", "--onnx", "--out", str(tmp_path / "file" / "p.onnx")]) == 2
-    assert "a parent of it is a file" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_:  # refused by argparse, where --out is parsed
+        cli(["export", "go2_trot", "--onnx", "--out", str(tmp_path / "file" / "p.onnx")])
+    assert exit_.value.code == 2
+    assert "argument --out" in capsys.readouterr().err
 
 
 def test_the_shipped_trot_walks_from_its_onnx_file_in_both_engines(tmp_path):
