@@ -2,10 +2,12 @@
 the uninterrupted run's metrics; a damaged, cut, foreign or missing file is named, never used, and
 the run falls back to the previous checkpoint or refuses."""
 
+import errno
 import json
 import shutil
 
 import pytest
+import torch
 from killing import metric_cells as cells
 
 import mushroom_loco.utils.files as files
@@ -229,3 +231,29 @@ def test_output_paths_that_cannot_be_written_are_refused_where_they_are_parsed(
     err = capsys.readouterr().err
     assert f"argument {option}" in err and "Traceback" not in err
     assert "is a file, not a folder" in err or "is a folder" in err
+
+
+def test_a_full_disk_names_the_file_and_the_bytes_and_keeps_the_previous_file(tmp_path, monkeypatch):
+    from mushroom_loco.algorithms.checkpoint import save_checkpoint
+
+    agent = tmp_path / "agent_best.pt"
+    save_checkpoint(agent, {"agent_class": "X", "weights": torch.zeros(1000)})
+    before = agent.read_bytes()
+    usage = shutil.disk_usage(tmp_path)
+    monkeypatch.setattr(files.shutil, "disk_usage", lambda _: usage._replace(free=1234))
+    with pytest.raises(
+        files.DiskFullError, match=r"agent_best.pt: it needs \d+ bytes.* 1234 bytes free"
+    ) as err:
+        save_checkpoint(agent, {"agent_class": "X", "weights": torch.ones(1000)})
+    assert err.value.needed > 4000 and err.value.free == 1234
+    assert agent.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == ["agent_best.pt"]
+    monkeypatch.undo()
+
+    def fills_up(*_):  # the space goes while the file is written (another process took it)
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    with pytest.raises(files.DiskFullError, match="no space left to write .*metrics.csv"):
+        with files.atomic_path(tmp_path / "metrics.csv") as tmp:
+            tmp.write_text("epoch\n")
+            fills_up()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["agent_best.pt"]

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +11,7 @@ import torch
 from mushroom_rl.core import MDPInfo
 from mushroom_rl.utils.spaces import Box
 
-from mushroom_loco.utils.files import atomic_path
+from mushroom_loco.utils.files import write_bytes_atomically
 
 
 class CheckpointError(ValueError):
@@ -18,10 +19,11 @@ class CheckpointError(ValueError):
 
 
 def save_checkpoint(path: str | Path, payload: dict) -> Path:
-    path = Path(path)
-    with atomic_path(path) as tmp:
-        torch.save(payload, tmp)
-    return path
+    """Serialized in memory first, so that a disk too full for it is refused before writing (the file
+    named with the bytes it needs) and the previous file stays intact."""
+    buffer = io.BytesIO()
+    torch.save(payload, buffer)
+    return write_bytes_atomically(path, buffer.getvalue())
 
 
 def load_checkpoint(path: str | Path, expected_class: str | None = None) -> dict:

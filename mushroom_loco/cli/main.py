@@ -87,6 +87,13 @@ def main(argv: list[str] | None = None) -> int:
     except (CommandError, FileNotFoundError) as err:
         print(f"{prog}: error: {err}", file=sys.stderr)
         return 2
+    except OSError as err:
+        from mushroom_loco.utils.files import DiskFullError  # light: standard library only
+
+        if not isinstance(err, DiskFullError):
+            raise
+        print(f"{prog}: error: {err.strerror}", file=sys.stderr)
+        return 28  # ENOSPC
     except KeyboardInterrupt:
         return 130
 

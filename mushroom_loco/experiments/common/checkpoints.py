@@ -17,7 +17,7 @@ import json
 import pickle
 from pathlib import Path
 
-from mushroom_loco.utils.files import atomic_path
+from mushroom_loco.utils.files import atomic_path, write_bytes_atomically
 
 MANIFEST = "checkpoint.json"
 FORMAT = 1
@@ -76,8 +76,7 @@ def write_checkpoint(run_dir: Path, epoch: int, identity: dict, snapshot: dict, 
     """Write the resume file of ``epoch`` (``snapshot`` pickled), then the manifest naming it and
     ``agent_file``; keep the previous checkpoint's files, remove older resume files."""
     resume = run_dir / f"resume_epoch_{epoch}.pkl"
-    with atomic_path(resume) as tmp, tmp.open("wb") as f:
-        pickle.dump(snapshot, f, protocol=5)
+    write_bytes_atomically(resume, pickle.dumps(snapshot, protocol=5))  # a full disk: refused, named
     old = read_manifest(run_dir) if (run_dir / MANIFEST).exists() else None
     current = {
         "epoch": epoch,
