@@ -257,3 +257,30 @@ def test_a_full_disk_names_the_file_and_the_bytes_and_keeps_the_previous_file(tm
             tmp.write_text("epoch\n")
             fills_up()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["agent_best.pt"]
+
+
+@pytest.mark.parametrize("env_name", ["UnitreeA1.straight", "UnitreeGo2.trot", "UnitreeG1.walk"])
+def test_more_worlds_than_the_machine_holds_are_refused_before_allocation(env_name):
+    from mushroom_loco.environments import BatchedLocoEnv
+    from mushroom_loco.utils.memory import MemoryBoundError
+
+    with pytest.raises(
+        MemoryBoundError, match=r"100000000 worlds need about .* TiB .* at most about \d+ here"
+    ):
+        BatchedLocoEnv(env_name, 10**8)
+
+
+def test_rollouts_and_counts_that_cannot_fit_are_refused_with_the_numbers(tmp_path, capsys):
+    from mushroom_loco.algorithms.rollout_storage import RolloutStorage
+    from mushroom_loco.cli.main import main as cli
+    from mushroom_loco.utils.memory import MemoryBoundError
+
+    with pytest.raises(MemoryBoundError, match=r"n_worlds × n_steps: 6400000000 samples"):
+        RolloutStorage(10**8, 64, 45, 60, 12, 2)
+    with pytest.raises(ValueError, match=r"beyond any run .*'n_steps_per_env': 1000000000000000"):
+        experiment(results_dir=str(tmp_path), **{**TINY, "n_steps_per_env": 10**15})
+    assert not (tmp_path / "0").exists()
+    # the command line says it in one line, without a traceback
+    assert cli(["train", "apex", "--n_epocs", "1", "--results_dir", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "did you mean 'n_epochs'" in err and "Traceback" not in err

@@ -14,6 +14,8 @@ from collections.abc import Iterator
 
 import torch
 
+from mushroom_loco.utils.memory import check_fits
+
 
 class RolloutStorage:
     """Preallocated float32 (bool for dones) tensors of T steps of N worlds with G reward groups.
@@ -38,6 +40,9 @@ class RolloutStorage:
                 f"act_dim={act_dim}, n_groups={n_groups}"
             )
         T, N, G = n_steps, n_worlds, n_groups
+        # float32 per (step, world): observations, 3 action arrays, log-prob, 4 group arrays; 2 flags
+        per_sample = 4 * (obs_dim + critic_obs_dim + 3 * act_dim + 1 + 4 * G) + 2
+        check_fits("samples (worlds × steps per world)", T * N, per_sample, name="n_worlds × n_steps")
         self.n_steps, self.n_worlds, self.n_groups = T, N, G
         self.obs = torch.zeros(T, N, obs_dim)
         """(T, N, obs_dim) raw policy observations s_t."""

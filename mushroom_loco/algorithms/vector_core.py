@@ -16,6 +16,7 @@ from tqdm import tqdm
 
 from mushroom_loco.algorithms.policy_optimizers import sample_gaussian_policy
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.utils.errors import OptionError
 
 
 class TransitionBuffer:
@@ -100,15 +101,17 @@ def check_step_counts(
     exactly ``n_steps_per_fit`` transitions, made of whole batch steps of ``n_worlds`` worlds.
     ``steps_name`` names ``n_steps`` in the message (an experiment's ``n_steps_per_epoch``)."""
     if n_steps < 1 or n_steps_per_fit < 1:
-        raise ValueError(f"need {steps_name} >= 1 and n_steps_per_fit >= 1, got {n_steps}, {n_steps_per_fit}")
+        raise OptionError(
+            f"need {steps_name} >= 1 and n_steps_per_fit >= 1, got {n_steps}, {n_steps_per_fit}"
+        )
     if n_steps % n_steps_per_fit:
-        raise ValueError(
+        raise OptionError(
             f"{steps_name}={n_steps} is not a multiple of n_steps_per_fit={n_steps_per_fit}: the last "
             f"{n_steps % n_steps_per_fit} steps would never be fitted; use e.g. {steps_name}="
             f"{_multiples_near(n_steps, n_steps_per_fit)}"
         )
     if n_steps_per_fit % n_worlds:
-        raise ValueError(
+        raise OptionError(
             f"n_steps_per_fit={n_steps_per_fit} is not a multiple of the {n_worlds} worlds (a batch step "
             f"adds one transition per world); use e.g. "
             f"n_steps_per_fit={_multiples_near(n_steps_per_fit, n_worlds)}"

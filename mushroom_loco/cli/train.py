@@ -11,7 +11,7 @@ import argparse
 import importlib
 from dataclasses import dataclass
 
-from mushroom_loco.cli.common import HelpFormatter
+from mushroom_loco.cli.common import CommandError, HelpFormatter
 
 
 @dataclass(frozen=True)
@@ -55,9 +55,14 @@ def main(argv: list[str], prog: str) -> int:
     if argv[0].startswith("-") or argv[0] not in EXPERIMENTS:
         parser.parse_args(argv[:1])  # help, or the error that lists the experiments
         return 2
-    from mushroom_loco.experiments.common.command_line import parse_experiment_args
+    from mushroom_loco.experiments.common.command_line import is_user_error, parse_experiment_args
 
     name, rest = argv[0], argv[1:]
     function = importlib.import_module(EXPERIMENTS[name].module).experiment
-    function(**parse_experiment_args(function, rest, prog=f"{prog} {name}"))
+    try:
+        function(**parse_experiment_args(function, rest, prog=f"{prog} {name}"))
+    except Exception as err:
+        if not is_user_error(err):
+            raise
+        raise CommandError(str(err)) from None
     return 0

@@ -39,6 +39,7 @@ from mushroom_loco.experiments.common.runner import check_counts, read_last_metr
 from mushroom_loco.experiments.common.study import physics_options, run_study
 from mushroom_loco.experiments.common.trainers import ImitationTrainer
 from mushroom_loco.registry import Registry
+from mushroom_loco.utils.memory import check_fits
 
 __all__ = [
     "ALGORITHMS",
@@ -206,6 +207,9 @@ def build_trainer(
     dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
     env_options = {"foot_forces": True} if foot_forces else {}
     env = _make_env(env_name, dataset, n_envs, seed, {**env_options, **(physics or {})})
+    # a fit holds its n_steps_per_fit transitions (s, a, r, s', flags) as float64 arrays, ~2x for copies
+    obs_dim, act_dim = env.info.observation_space.shape[0], env.info.action_space.shape[0]
+    check_fits("transitions of a fit", steps[1], 16 * (2 * obs_dim + act_dim + 4), name="n_steps_per_fit")
     if not algo.state_only and dataset.action_mode != env.control.name:
         raise ValueError(
             f"{algo.__name__} imitates actions, but the demonstrations hold {dataset.action_mode!r} "

@@ -41,6 +41,7 @@ from mushroom_loco.environments.mdp.termination import FallCheck, FallLimits
 from mushroom_loco.kinematics.layout import StateLayout, as_index
 from mushroom_loco.kinematics.view import LayoutSlices, StateView
 from mushroom_loco.robots import RobotSpec
+from mushroom_loco.utils.memory import check_fits, world_bytes
 
 
 def _model_arrays(model: mujoco.MjModel) -> tuple[str, ...]:
@@ -199,6 +200,7 @@ class LocoWorlds:
 
         self.terrain = getattr(pieces, "terrain", None)
         self.model = build_model(self.robot, self.control, timestep, pieces.contact_model, self.terrain)
+        check_fits("worlds", n_worlds, world_bytes(self.model), name="n_worlds (an experiment's n_envs)")
         self.models = [self.model] * n_worlds
         self.datas = [mujoco.MjData(self.model) for _ in range(n_worlds)]
         self.layout = StateLayout.from_model(self.model, self.robot)

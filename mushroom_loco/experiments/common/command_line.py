@@ -16,11 +16,13 @@ from __future__ import annotations
 import argparse
 import inspect
 import re
+import sys
 import textwrap
 from collections.abc import Callable
 
 from mushroom_loco.utils.command_line import HelpFormatter, one_line
 from mushroom_loco.utils.docstrings import option_texts
+from mushroom_loco.utils.errors import OptionError
 
 # experiment_launcher's base options (not in the docstrings of our experiment functions)
 BASE_OPTION_HELP = {
@@ -86,10 +88,27 @@ def parse_experiment_args(function: Callable, argv: list[str] | None = None, pro
 
 def run_experiment(function: Callable, args: dict | None = None):
     """Drop-in for ``experiment_launcher.run_experiment``: the same parsing and call, with ``--help``
-    describing every option."""
+    describing every option; a request refused before work (:class:`OptionError`, an unknown name, a
+    malformed dataset, a full disk) is one line on stderr and exit status 2, not a traceback."""
     if not args:
         args = parse_experiment_args(function)
-    return function(**args)
+    try:
+        return function(**args)
+    except Exception as err:
+        if not is_user_error(err):
+            raise
+        prog = sys.modules[function.__module__].__spec__
+        print(f"{prog.name if prog else function.__module__}: error: {err}", file=sys.stderr)
+        raise SystemExit(2) from None
+
+
+def is_user_error(err: Exception) -> bool:
+    """A request refused for what was asked (say it in one line), not a fault of the code (a traceback)."""
+    from mushroom_loco.datasets.format import DatasetError
+    from mushroom_loco.registry import UnknownNameError
+    from mushroom_loco.utils.files import DiskFullError
+
+    return isinstance(err, (OptionError, UnknownNameError, DatasetError, DiskFullError))
 
 
 def _mentioned_in(name: str, texts: dict[str, str]) -> str | None:

@@ -8,6 +8,8 @@ import inspect
 import typing
 from collections.abc import Callable, Iterable
 
+from mushroom_loco.utils.errors import OptionError
+
 # how alike a label must be to an option's name to count as its typo (difflib's ratio: 2·matches /
 # total length; "seeed" ~ "seed" 0.89, "n_epocs" ~ "n_epochs" 0.93, the launchers' "gait" ~ nothing)
 TYPO_CUTOFF = 0.8
@@ -71,7 +73,7 @@ class HyperParameters:
         ]
         if typos:
             close = difflib.get_close_matches(typos[0], list(defaults), n=1, cutoff=0.0)
-            raise TypeError(
+            raise OptionError(
                 f"unknown hyper-parameters {typos}; did you mean {close[0]!r}? "
                 f"Expected one of: {', '.join(defaults)}"
             )
@@ -81,7 +83,7 @@ class HyperParameters:
                 continue
             close = difflib.get_close_matches(key, names, n=1, cutoff=TYPO_CUTOFF)
             if close:
-                raise TypeError(
+                raise OptionError(
                     f"unknown option {key!r}: did you mean {close[0]!r}? (an option, not a label)"
                 )
         hyper = {name: options.get(name, default) for name, default in defaults.items()}

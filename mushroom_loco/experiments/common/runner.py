@@ -39,6 +39,7 @@ from mushroom_loco.experiments.common.checkpoints import (
     text_sha256,
     write_checkpoint,
 )
+from mushroom_loco.utils.errors import OptionError
 from mushroom_loco.utils.files import atomic_path
 
 INTEGER_COLUMNS = ("epoch", "env_steps")
@@ -254,10 +255,21 @@ def set_global_rng_state(state: dict) -> None:
     random.setstate(state["python"])
 
 
+# No count of a run goes past this: 10^10 steps at 10^6 steps/s (thousands of GPU worlds) are ~3 h
+# per epoch; MAP's whole runs are 2-3·10^9 samples. A larger count is a typo (10**15), refused.
+COUNT_LIMIT = 10**10
+
+
 def check_counts(**counts: int) -> None:
     bad = {name: value for name, value in counts.items() if not (isinstance(value, int) and value >= 1)}
     if bad:
-        raise ValueError(f"these options must be integers >= 1: {bad}")
+        raise OptionError(f"these options must be integers >= 1: {bad}")
+    huge = {name: value for name, value in counts.items() if value > COUNT_LIMIT}
+    if huge:
+        raise OptionError(
+            f"these counts are beyond any run ({COUNT_LIMIT:.0e} at most: at a million steps a second "
+            f"that is ~3 hours per epoch): {huge}"
+        )
 
 
 def check_same_configuration(run_dir: Path, config: dict, resumable_keys=RESUMABLE_KEYS) -> None:
@@ -275,7 +287,7 @@ def check_same_configuration(run_dir: Path, config: dict, resumable_keys=RESUMAB
         details = ", ".join(
             f"{k}: stored {stored.get(k)!r}, requested {requested.get(k)!r}" for k in differing
         )
-        raise ValueError(
+        raise OptionError(
             f"{run_dir} holds a run of another configuration ({details}); use another results_dir"
         )
 
