@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import mujoco
+import numpy as np
 
 from mushroom_loco.environments.core.contact_models import CONTACT_MODELS
 from mushroom_loco.environments.mdp.control import ControlMode
@@ -15,10 +16,19 @@ def build_model(
     timestep: float | None = None,
     contact_model: str = "fast",
     terrain=None,
+    friction: float | None = None,
 ) -> mujoco.MjModel:
     """The robot's model with ``control``'s actuators, ``timestep`` if given, the contact
-    settings of ``contact_model`` (see ``contact_models.py``) and ``terrain`` (a ``Terrain``'s
-    height field in place of the floor plane) if given."""
+    settings of ``contact_model`` (see ``contact_models.py``), ``terrain`` (a ``Terrain``'s
+    height field in place of the floor plane) and ``friction`` (the sliding friction of every geom:
+    MuJoCo takes the larger of a pair, so this is every contact's) if given."""
+    if friction is not None and not (
+        isinstance(friction, (int, float))
+        and not isinstance(friction, bool)
+        and np.isfinite(friction)
+        and friction > 0
+    ):
+        raise ValueError(f"friction must be a sliding friction coefficient > 0, got {friction!r}")
     spec = mujoco.MjSpec.from_file(str(robot.mjcf_path))
     if terrain is not None:
         from mushroom_loco.environments.mdp.terrain import add_to_spec
@@ -30,4 +40,6 @@ def build_model(
     control.configure(spec, robot)
     model = spec.compile()
     control.check_order(model, robot)
+    if friction is not None:
+        model.geom_friction[:, 0] = friction
     return model

@@ -103,6 +103,7 @@ class WorldPieces:
     horizon: int = 1000  # control steps until a time-out
     gamma: float = 0.99
     terrain: object | None = None  # a ``terrain.Terrain`` replacing the floor plane (None: flat)
+    friction: float | None = None  # sliding friction of every geom, so of every contact (None: the MJCF's)
     task_parts: dict[str, object] = field(default_factory=dict)
 
     def claim(self) -> None:
@@ -199,7 +200,14 @@ class LocoWorlds:
         self.progress = TrainingProgress()
 
         self.terrain = getattr(pieces, "terrain", None)
-        self.model = build_model(self.robot, self.control, timestep, pieces.contact_model, self.terrain)
+        self.model = build_model(
+            self.robot,
+            self.control,
+            timestep,
+            pieces.contact_model,
+            self.terrain,
+            getattr(pieces, "friction", None),
+        )
         check_fits("worlds", n_worlds, world_bytes(self.model), name="n_worlds (an experiment's n_envs)")
         self.models = [self.model] * n_worlds
         self.datas = [mujoco.MjData(self.model) for _ in range(n_worlds)]
