@@ -54,3 +54,45 @@ def test_zoo_cards_record_how_their_numbers_were_made(name):
 def test_an_unknown_zoo_policy_names_the_known_ones():
     with pytest.raises(ZooError, match="go2_trot"):
         load_policy("a1_moonwalk")
+
+
+def test_zoo_envs_take_a_start_a_seed_and_env_options():
+    from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
+    from mushroom_loco.environments.mdp.initial_state import DatasetStates, DefaultPose
+
+    policy = load_policy("a1_8dir")
+    walking = policy.make_env(4, seed=1)
+    rest = policy.make_env(4, seed=1, start="rest", friction=0.4)
+    assert isinstance(walking.core.initial_state, DatasetStates)
+    assert isinstance(rest.core.initial_state, DefaultPose)
+    assert np.all(rest.core.model.geom_friction[:, 0] == 0.4)
+    # a direction asked from the walking starts is every episode's goal, not the start's own
+    forward = policy.make_env(8, seed=2, goal=DirectionSpeedGoal((0.0,)))
+    forward.reset()
+    np.testing.assert_allclose(forward.core.goal[:, :2], [[1.0, 0.0]] * 8, atol=1e-12)
+    walking.reset()
+    assert np.abs(walking.core.goal[:, 1]).max() > 0.5  # the starts' own directions
+    # seeds give the same numbers for the same seed, other draws for another
+    a = policy.evaluate(n_worlds=2, n_steps=30, seed=5)
+    assert policy.evaluate(n_worlds=2, n_steps=30, seed=5) == a
+    assert policy.evaluate(n_worlds=2, n_steps=30, seed=6) != a
+    with pytest.raises(ValueError, match="start must be one of walking, rest"):
+        policy.make_env(1, start="running")
+    with pytest.raises(TypeError, match="unknown env options"):
+        policy.make_env(1, frction=0.4)
+
+
+def test_cards_ask_every_start_and_direction_and_name_what_fails():
+    from mushroom_loco.zoo.cards import fails, start_conditions
+
+    conditions = start_conditions(load_policy("a1_8dir"))
+    assert len(conditions) == 2 + 8 * 2
+    assert conditions["rest, asked 90 deg"]["start"] == "rest"
+    assert set(start_conditions(load_policy("a1_straight"))) == {"walking", "rest"}
+    assert fails({"R": 850.0, "fall_rate": 0.0}) and not fails({"R": 990.0, "fall_rate": 0.0})
+    assert fails({"R": 990.0, "fall_rate": 0.125})
+    assert fails({"R": 990.0, "fall_rate": 0.0, "vel_rms": 0.5})
+    for name in ZOO.names():  # every card carries its measured starts and what the policy cannot do
+        card = json.loads((POLICY_DIR / f"{name}.json").read_text())
+        assert {"walking", "rest"} <= set(card["metrics_by_start"]), name
+        assert isinstance(card["limitations"], list) and "metrics_by_start_command" in card

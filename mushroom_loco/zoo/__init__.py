@@ -10,6 +10,12 @@ expert trajectories it was trained from, a validated ``TrajectoryDataset``).
     policy = load_policy("a1_straight")
     env = policy.make_env(n_worlds=8, seed=0)     # a BatchedLocoEnv of its task
     metrics = policy.evaluate(n_worlds=8)         # WalkingEvaluator / TrackingEvaluator numbers
+    policy.evaluate(n_worlds=8, seed=1, start="rest", friction=0.4)  # from rest, env options
+
+``start`` picks the episodes' starts: "walking" (the card's: demonstration start states where the
+policy has them) or "rest" (the standing default pose). Any other keyword is an env option of
+``LocoEnv.make`` (``goal=``, ``hooks=``, ``friction=``, ...). ``zoo/cards.py`` measures every card
+from each start and every direction.
 
 ``mushroom-loco zoo`` lists the entries; ``mushroom-loco play a1_straight --video a1.mp4`` films one.
 """
@@ -23,6 +29,7 @@ from pathlib import Path
 from mushroom_loco.registry import Registry, UnknownNameError
 
 POLICY_DIR = Path(__file__).resolve().parent / "policies"
+START_KINDS = ("walking", "rest")  # demonstration (or clip) start states; the standing default pose
 
 
 class ZooError(UnknownNameError):
@@ -40,6 +47,8 @@ class ZooEntry:
     start_states: str | None = None  # file name in POLICY_DIR of the demonstrations' start states
     description: str = ""
     metrics: dict = field(default_factory=dict)
+    metrics_by_start: dict = field(default_factory=dict)  # zoo/cards.py: from rest, per direction
+    limitations: list = field(default_factory=list)  # plain requests the policy fails, measured
     training: dict = field(default_factory=dict)
     expert_gait: dict = field(default_factory=dict)  # the demonstrations' touchdowns per foot and duty factor
 
@@ -72,40 +81,69 @@ class ZooPolicy:
         self.agent = BatchedPPO.load(entry.policy_path)
         self.agent.deterministic = True
 
-    def env_options(self) -> dict:
-        """Keyword arguments of ``LocoEnv.make`` for the policy's env (start states loaded)."""
-        options = dict(self.entry.env_options)
-        if self.entry.start_states:
+    def env_options(self, start: str = "walking", **options) -> dict:
+        """Keyword arguments of ``LocoEnv.make`` for the policy's env: the card's options, the start
+        states of ``start`` ("walking": the card's demonstration starts where it has them; "rest":
+        the standing default pose), then ``options`` (a caller's ``goal=``, ``friction=``, ...)."""
+        if start not in START_KINDS:
+            raise ValueError(f"start must be one of {', '.join(START_KINDS)}, got {start!r}")
+        merged = dict(self.entry.env_options)
+        if start == "walking" and self.entry.start_states:
             from mushroom_loco.datasets import load_dataset
 
-            options["dataset"] = load_dataset(POLICY_DIR / self.entry.start_states, robot=_robot(self.entry))
-            options["init_fraction"] = 1.0  # the file holds the start fraction only
-        return options
+            merged["dataset"] = load_dataset(POLICY_DIR / self.entry.start_states, robot=_robot(self.entry))
+            merged["init_fraction"] = 1.0  # the file holds the start fraction only
+        if start == "rest" and self.entry.env_name.startswith("UnitreeGo2"):
+            merged["reference_state_init"] = False  # the clip's frame 0 from the default pose
+        merged.update(options)
+        return merged
 
-    def make_env(self, n_worlds: int = 1, seed: int = 0, n_threads: int = 1, *, n_envs: int | None = None):
-        """A ``BatchedLocoEnv`` of the entry's task and options (``n_envs``: the old name of N)."""
+    def make_env(
+        self,
+        n_worlds: int = 1,
+        seed: int = 0,
+        n_threads: int = 1,
+        *,
+        start: str = "walking",
+        n_envs: int | None = None,
+        **options,
+    ):
+        """A ``BatchedLocoEnv`` of the entry's task from ``start``, with env ``options`` on top
+        (``n_envs``: the old name of N)."""
         from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
         n_worlds = n_envs if n_envs is not None else n_worlds
         return BatchedLocoEnv(
-            self.entry.env_name, n_worlds, seed=seed, n_threads=n_threads, **self.env_options()
+            self.entry.env_name,
+            n_worlds,
+            seed=seed,
+            n_threads=n_threads,
+            **self.env_options(start, **options),
         )
 
     def evaluate(
-        self, n_worlds: int = 8, n_steps: int = 1000, seed: int = 0, *, n_envs: int | None = None
+        self,
+        n_worlds: int = 8,
+        n_steps: int = 1000,
+        seed: int = 0,
+        *,
+        start: str = "walking",
+        n_envs: int | None = None,
+        **options,
     ) -> dict[str, float]:
-        """The entry's metrics measured again, deterministic, ``n_worlds`` worlds × ``n_steps``:
-        ``WalkingEvaluator``'s (R, length, speed, touchdowns per foot), and for a "tracking" entry
-        also ``TrackingEvaluator``'s velocity and height RMS (APEX's Table 2) on a second env.
-        ``n_envs`` is the old name of ``n_worlds`` (the cards' metrics commands use it)."""
+        """The entry's metrics measured again, deterministic, ``n_worlds`` worlds × ``n_steps`` from
+        ``start`` with env ``options``: ``WalkingEvaluator``'s (R, length, speed, touchdowns per foot),
+        and for a "tracking" entry also ``TrackingEvaluator``'s velocity and height RMS (APEX's
+        Table 2) on a second env. ``n_envs`` is the old name of ``n_worlds`` (older cards use it)."""
         n_worlds = n_envs if n_envs is not None else n_worlds
         from mushroom_loco.evaluation.walking import WalkingEvaluator
 
-        metrics = WalkingEvaluator(self.make_env(n_worlds, seed), n_steps)(self.agent)
+        make = dict(start=start, **options)
+        metrics = WalkingEvaluator(self.make_env(n_worlds, seed, **make), n_steps)(self.agent)
         if self.entry.evaluator == "tracking":
             from mushroom_loco.evaluation.tracking import TrackingEvaluator
 
-            tracking = TrackingEvaluator(self.make_env(n_worlds, seed), n_steps)(self.agent)
+            tracking = TrackingEvaluator(self.make_env(n_worlds, seed, **make), n_steps)(self.agent)
             metrics.update({key: tracking[key] for key in ("vel_rms", "height_rms")})
         return metrics
 
@@ -123,4 +161,4 @@ def load_policy(name: str) -> ZooPolicy:
     return ZooPolicy(ZOO.get(name))
 
 
-__all__ = ["POLICY_DIR", "ZOO", "ZooEntry", "ZooError", "ZooPolicy", "load_policy"]
+__all__ = ["POLICY_DIR", "START_KINDS", "ZOO", "ZooEntry", "ZooError", "ZooPolicy", "load_policy"]

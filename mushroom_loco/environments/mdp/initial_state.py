@@ -56,15 +56,19 @@ class DatasetStates:
     """A state drawn from the first ``fraction`` of a random demonstration trajectory.
 
     ``dataset`` is a ``mushroom_loco.datasets.TrajectoryDataset`` of the env's robot; its goals
-    (if stored) become the episode's goal.
+    (if stored, and ``with_goals``) become the episode's goal; without, the goal space draws one
+    (a goal of the caller's asked from walking starts).
     """
 
-    def __init__(self, dataset, fraction: float = 0.45, random_yaw: bool = False) -> None:
+    def __init__(
+        self, dataset, fraction: float = 0.45, random_yaw: bool = False, with_goals: bool = True
+    ) -> None:
         if not 0.0 < fraction <= 1.0:
             raise ValueError(f"fraction must be in (0, 1], got {fraction}")
         self.dataset = dataset
         self.fraction = fraction
         self.random_yaw = random_yaw
+        self.with_goals = with_goals
         starts, ends = dataset.split_points[:-1], dataset.split_points[1:]
         self._starts = starts
         self._counts = np.maximum(1, np.floor((ends - starts) * fraction).astype(int))
@@ -72,7 +76,7 @@ class DatasetStates:
     def sample(self, rng: np.random.Generator, layout: StateLayout) -> InitialState:
         traj = rng.integers(len(self._starts))
         row = self._starts[traj] + rng.integers(self._counts[traj])
-        goals = self.dataset.goals
+        goals = self.dataset.goals if getattr(self, "with_goals", True) else None
         state = InitialState(
             self.dataset.qpos[row].copy(),
             self.dataset.qvel[row].copy(),

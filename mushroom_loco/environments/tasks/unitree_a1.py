@@ -53,7 +53,8 @@ class UnitreeA1(LocoEnv):
         task (str, "straight"): one of ``A1_TASKS``;
         control (str, "torque"): "torque" or "position";
         dataset (TrajectoryDataset, None): demonstrations to start episodes from (first 45 %
-            of a random trajectory, their goal included); None starts at the default pose;
+            of a random trajectory, their goal included unless ``goal`` is given); None starts at
+            the default pose;
         init_fraction (float, 0.45): fraction of each trajectory start states are drawn from;
         reward (dict, None): weights of environment reward terms (none by default);
         fall_limits (FallLimits, THESIS_FALL_LIMITS): when an episode ends in a fall;
@@ -111,7 +112,10 @@ class UnitreeA1(LocoEnv):
         if dataset is not None:
             if dataset.robot != robot.name:
                 raise ValueError(f"dataset is for robot {dataset.robot!r}, UnitreeA1 needs 'a1'")
-            initial_state = DatasetStates(dataset, fraction=init_fraction, random_yaw=walk.random_yaw)
+            # a goal of the caller's is every episode's, not the start trajectory's own
+            initial_state = DatasetStates(
+                dataset, fraction=init_fraction, random_yaw=walk.random_yaw, with_goals="goal" not in options
+            )
         else:
             initial_state = DefaultPose(robot.default_qpos, robot.nv, random_yaw=walk.random_yaw)
         if reference is not None and (reward is not None or "observation_parts" in options):
