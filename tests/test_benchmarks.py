@@ -57,3 +57,13 @@ def test_discriminator_fit_benchmark_smoke():
 def test_biped_generator_benchmark_smoke():
     row = load_benchmark("biped_generator").bench("walk_0.5", repeats=1, n_steps=4)
     assert row["rows"] == int(round(row["motion_s"] * 30)) + 1 and row["s_per_motion_s"] > 0
+
+
+def test_checkpoint_write_benchmark_smoke():
+    result = load_benchmark("checkpoint_write").main(
+        ["--repeats", "1", "--resume-mb", "0.5", "--agent-mb", "0.2"]
+    )
+    assert result["seconds"]["plain"] > 0 and result["seconds"]["manifest"] > 0
+    assert np.isclose(
+        result["manifest_over_plain"], result["seconds"]["manifest"] / result["seconds"]["plain"], rtol=0.01
+    )
