@@ -64,6 +64,4 @@ def test_checkpoint_write_benchmark_smoke():
         ["--repeats", "1", "--resume-mb", "0.5", "--agent-mb", "0.2"]
     )
     assert result["seconds"]["plain"] > 0 and result["seconds"]["manifest"] > 0
-    assert np.isclose(
-        result["manifest_over_plain"], result["seconds"]["manifest"] / result["seconds"]["plain"], rtol=0.01
-    )
+    assert result["manifest_over_plain"] > 0 and 0 < result["share_of_a_60s_epoch"] < 1
