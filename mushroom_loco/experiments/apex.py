@@ -70,6 +70,10 @@ MDP_READINGS.register(
     "authors",
     {"reference_state_init": False, "policy_phase": False, "prior_damping": False, "reward_frame": "prior"},
 )
+# "authors_phase": the authors' reading except that the single-gait actor observes the clip's phase
+# (a deliberate deviation, as "v1" had it): at CPU budgets the prior fades within ~3 M samples, and
+# an actor blind to the phase has to keep the clip's time in its own gait to be paid by imitation
+MDP_READINGS.register("authors_phase", {**MDP_READINGS.get("authors"), "policy_phase": True})
 MDP_READINGS.register("v1", {})
 AUTHORS_SKIPPED_EVAL_STEPS = 100
 REWARD_GROUPS = ("task", "imitation")
@@ -157,7 +161,8 @@ def experiment(
     Args:
         env_name: a Go2 task with a reference (UnitreeGo2.trot | pace | pronk | canter | multi | gaits);
         method: apex | motion_imitation | single_critic | amp | amp_bce | add | deepmimic (``METHODS``);
-        mdp: authors | v1, how the env reads the authors' code (``MDP_READINGS``; v1: the first
+        mdp: authors | authors_phase | v1, how the env reads the authors' code (``MDP_READINGS``;
+            authors_phase: the single-gait actor also observes the phase; v1: the first
             reading, which docs/results/apex_go2 ran; runs of before the option resume with v1);
         prior_kind: exponential | cosine | discrete (``ActionPriorSchedule``, on the fraction of this
             run's iterations);
@@ -201,7 +206,8 @@ def experiment(
         arguments.pop("init_policy")
     elif not Path(init_policy).is_file():
         raise FileNotFoundError(f"init_policy {init_policy!r} is no agent file")
-    if best_metric == "vel_x_rms" and mdp == "v1":
+    authors_evaluation = mdp.startswith("authors")  # Table 2's forward-only error after the start-up
+    if best_metric == "vel_x_rms" and not authors_evaluation:
         raise ValueError("best_metric='vel_x_rms' is measured by the authors' evaluation: pass mdp='authors'")
     hyper, labels = HYPER_PARAMETERS.split(options, known=inspect.signature(experiment).parameters)
     chosen = METHODS.get(method)
@@ -226,7 +232,7 @@ def experiment(
         **reading,
         **method_env_options(chosen),
     )
-    skipped = min(AUTHORS_SKIPPED_EVAL_STEPS, n_eval_steps // 2) if mdp == "authors" else 0
+    skipped = min(AUTHORS_SKIPPED_EVAL_STEPS, n_eval_steps // 2) if authors_evaluation else 0
 
     def build(run_dir: Path) -> OnPolicyTrainer:
         env, eval_env = train_eval_envs(
@@ -250,7 +256,7 @@ def experiment(
             env, agent, n_steps_per_env, reward_groups=groups, prior_schedule=prior, style=style
         )
         evaluator = TrackingEvaluator(
-            eval_env, n_eval_steps, forward_metric=mdp == "authors", skip_steps=skipped
+            eval_env, n_eval_steps, forward_metric=authors_evaluation, skip_steps=skipped
         )
         return OnPolicyTrainer(runner, evaluator, n_iterations_per_epoch)
 
