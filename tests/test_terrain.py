@@ -176,3 +176,25 @@ def test_a_terrain_run_starts_from_a_flat_ground_policy(tmp_path):
     other = BatchedPPO(phased.info, critic_obs_dim=phased.observations["critic"].dim, seed=5)
     with pytest.raises(CheckpointError, match="does not fit"):
         other.start_policy_from(flat)
+
+
+@pytest.mark.parametrize("types", [("rough",), ("slope_up", "slope_down")])
+def test_the_g1_walks_onto_rough_ground_and_slopes_and_reads_heights_above_them(types):
+    """The G1 on the hardest row of rough and sloped tiles: spawned at the clip's pelvis height above
+    its platform, the root height it observes is that height above the ground (not world z), and the
+    critic sees the height scan. Tracking (flat-ground root positions) is refused on terrain."""
+    config = replace(SMALL, types=types)
+    env = BatchedLocoEnv("UnitreeG1.walk", 2 * len(types), seed=0, terrain=config)
+    curriculum = curriculum_of(env)
+    curriculum.levels[:] = config.n_levels - 1
+    env.reset()
+    core, terrain = env.core, env.core.terrain
+    ground = terrain.height_at(core.qpos[:, :2])
+    view = core.view()
+    np.testing.assert_allclose(view.base_height, core.qpos[:, 2] - ground, atol=1e-9)
+    heights = env.core.observe("policy")[:, 0]  # the first policy term is the root height
+    np.testing.assert_allclose(heights, view.base_height, atol=1e-6)
+    assert 0.5 < view.base_height.min() and view.base_height.max() < 0.9  # the clip's pelvis, ~0.72 m
+    assert "height_scan" in core.observations["critic"].parts
+    with pytest.raises(ValueError, match="does not run on terrain"):
+        BatchedLocoEnv("UnitreeG1.walk", 1, terrain="rough", tracking=True)

@@ -42,6 +42,7 @@ from mushroom_loco.environments.mdp.goals import DirectionSpeedGoal
 from mushroom_loco.environments.mdp.initial_state import DefaultPose
 from mushroom_loco.environments.mdp.rewards import Reward
 from mushroom_loco.environments.mdp.termination import FallLimits
+from mushroom_loco.environments.mdp.terrain_curriculum import terrain_option
 from mushroom_loco.environments.motion.g1_clips import reference_clip
 from mushroom_loco.environments.motion.reference import ReferenceMotion
 from mushroom_loco.environments.motion.tracking import (
@@ -161,6 +162,12 @@ class UnitreeG1(LocoEnv):
         steering (dict, None): options of ``SteeringCommand`` for the steering task;
         style_weight: not here (the style reward is the runner's, ``experiments.map_g1``);
         pd_law (str, "actuator"): see ``PDControl`` ("python": explicit, slower);
+        terrain (str | TerrainConfig | Terrain, None): ground instead of the plane (as ``UnitreeGo2``'s:
+            each world on its tile, moved by a ``TerrainCurriculum`` unless ``terrain_curriculum=False``;
+            the root height observed and the fall limit are heights above the ground under the
+            pelvis; the critic observes the ``height_scan``). Not with ``tracking``: the reference's
+            root positions are flat-ground ones;
+        terrain_curriculum (bool, True): move the worlds' tiles by the distance they walk;
         **settings: ``WorldPieces`` fields (timestep, n_substeps, horizon, ...).
 
     Task parts: ``task``, ``reference`` (the clip's ``ReferenceMotion``), ``tracking`` (its
@@ -185,6 +192,8 @@ class UnitreeG1(LocoEnv):
         tracking: bool | TrackingOptions = False,
         steering: dict | None = None,
         pd_law: str = "actuator",
+        terrain=None,
+        terrain_curriculum: bool = True,
         **settings,
     ) -> WorldPieces:
         g1_task = G1_TASKS.get(task)
@@ -218,6 +227,13 @@ class UnitreeG1(LocoEnv):
         wrist_forces = cls._forces(forces, force_mode, force_curriculum)
         if wrist_forces is not None:
             hooks.append(wrist_forces)
+        if terrain is not None and tracking is not False:
+            raise ValueError(
+                "tracking compares root positions with the clip's flat-ground ones; it does not run on "
+                "terrain yet (pass tracking=False)"
+            )
+        ground, terrain_hooks = terrain_option(terrain, terrain_curriculum)
+        hooks.extend(terrain_hooks)  # last: it moves the start state the others set onto its tile
         groups = {"disc": DISCRIMINATOR_TERMS}
         terminations = ()
         if tracking is not False:
@@ -225,7 +241,7 @@ class UnitreeG1(LocoEnv):
             groups["disc_diff"] = STEERING_DIFF_TERMS if g1_task.steering else G1_DIFF_TERMS
             if options.max_pose_error is not None:
                 terminations = (PoseErrorTermination(options.max_pose_error),)
-        groups["critic"] = policy
+        groups["critic"] = policy + (("height_scan",) if ground is not None else ())
         pieces = WorldPieces(
             robot=robot,
             control=PDControl(robot, action_scale=ACTION_SCALE, law=pd_law, action_clip=ACTION_CLIP),
@@ -237,6 +253,7 @@ class UnitreeG1(LocoEnv):
             fall_contact_bodies=fall_bodies(robot),
             terminations=terminations,
             hooks=tuple(hooks),
+            terrain=ground,
             timestep=PHYSICS_TIMESTEP,
             n_substeps=N_SUBSTEPS,
             horizon=HORIZON,
