@@ -53,6 +53,6 @@ def test_thesis_experiment_gives_the_recorded_curve(tmp_path):
     got = run_experiment(str(tmp_path))
     assert len(got) == len(expected) == 3
     for got_row, expected_row in zip(got, expected):
-        assert got_row.keys() == expected_row.keys()
+        assert set(expected_row) <= set(got_row)  # later columns (the gait's numbers) are new, not changed
         # the physics is bit-exact (above); the networks' float32 rounding differs by machine
-        assert_matches_record(list(got_row.values()), list(expected_row.values()))
+        assert_matches_record([got_row[k] for k in expected_row], list(expected_row.values()))

@@ -223,3 +223,20 @@ def test_ppo_iterations_on_warp_collect_rewards_in_the_band_of_c_mujoco():
     c, w = means["mujoco"].mean(0), means["warp"].mean(0)
     np.testing.assert_allclose(w, c, rtol=0.2)
     np.testing.assert_allclose(means["warp"][0], means["mujoco"][0], rtol=0.05)  # first rollout: near equal
+
+
+def test_the_go2_on_terrain_on_warp_follows_c_mujoco():
+    """Height-field collisions on the Warp path: the Go2 spawned on the hardest sloped and stair
+    tiles steps as in C MuJoCo (the ground heights under it are the host's, same model)."""
+    from mushroom_loco.environments.mdp.terrain import TerrainConfig
+    from mushroom_loco.environments.mdp.terrain_curriculum import TerrainCurriculum
+
+    config = TerrainConfig(
+        n_levels=2, tile_size=4.0, resolution=0.05, platform=1.0, seed=1, types=("slope_up", "stairs_down")
+    )
+    options = dict(terrain=config, reference_state_init=False, randomization=None, pushes=False)
+    c, w = pair("UnitreeGo2.trot", 2, **options)
+    for env in (c, w):
+        next(h for h in env.core.hooks if isinstance(h, TerrainCurriculum)).levels[:] = 1
+    assert c.core.model.nhfield == 1 and w.core.model.nhfield == 1
+    assert compare_steps(c, w, 5, scale=0.1, total_reward=False) < OBS_TOLERANCE

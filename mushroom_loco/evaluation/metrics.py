@@ -17,8 +17,10 @@ def episode_bounds(dataset: list) -> list[tuple[int, int]]:
     return list(zip(starts.tolist(), (lasts + 1).tolist()))
 
 
-def episode_metrics(dataset: list, info: dict, gamma: float) -> dict[str, float]:
-    """Mean R, episode length and discounted return J over the dataset's complete episodes."""
+def episode_metrics(dataset: list, info: dict, gamma: float, dt: float | None = None) -> dict[str, float]:
+    """Mean R, episode length and discounted return J over the dataset's complete episodes; with the
+    feet recorded in ``info`` (``foot_contacts``, ``foot_heights``: ``LocoWorlds.record_feet``) and
+    the control step ``dt``, also the gait's numbers (``gait.gait_metrics``) and ``R_gait``."""
     bounds = episode_bounds(dataset)
     if not bounds:
         raise ValueError("the dataset holds no complete episode")
@@ -29,4 +31,14 @@ def episode_metrics(dataset: list, info: dict, gamma: float) -> dict[str, float]
         r_values.append(tracking[start:stop].sum())
         lengths.append(stop - start)
         returns.append(float(np.sum(rewards[start:stop] * gamma ** np.arange(stop - start))))
-    return {"R": float(np.mean(r_values)), "length": float(np.mean(lengths)), "J": float(np.mean(returns))}
+    metrics = {"R": float(np.mean(r_values)), "length": float(np.mean(lengths)), "J": float(np.mean(returns))}
+    if dt is not None and "foot_contacts" in info:
+        from mushroom_loco.evaluation.gait import gait_metrics, gait_score, mean_gait_metrics
+
+        contacts, heights = np.asarray(info["foot_contacts"], bool), np.asarray(info["foot_heights"], float)
+        gait = mean_gait_metrics(
+            [gait_metrics(contacts[a:b], heights[a:b], dt) for a, b in bounds if b - a >= 2]
+        )
+        metrics.update(gait)
+        metrics["R_gait"] = gait_score(metrics["R"], gait) if gait else 0.0
+    return metrics

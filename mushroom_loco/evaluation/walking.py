@@ -6,7 +6,7 @@ direction, the touchdown frequency per foot (rising edges of the foot contacts p
 MPC expert trots at ≈ 2.2) and the trunk height. ``WalkingEvaluator`` runs the deterministic
 policy on its own batched env; a world counts until its first fall (then its R stops growing).
 ``gait_statistics`` gives the same numbers for a dataset's contacts, so policy and expert are
-measured alike.
+measured alike; ``gait.py`` adds duty factor, double steps and periodicity (and ``R_gait``).
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ import numpy as np
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
 MIN_AIR_TIME = 0.03  # s a foot must have been off the ground for its next contact to be a touchdown
+GAIT_KEYS = ("duty_factor", "double_step_fraction", "periodicity", "gait_period_s")  # gait.gait_metrics
 
 
 def touchdowns_per_second(contacts: np.ndarray, dt: float, min_air_time: float = MIN_AIR_TIME) -> np.ndarray:
@@ -93,7 +94,7 @@ class WalkingEvaluator:
         r_sum, speed_sum, height_sum = np.zeros(n), np.zeros(n), np.zeros(n)
         contacts = np.zeros((self.n_steps + 1, n, len(core.robot.feet)), dtype=bool)
         contacts[0] = core.view().foot_contacts
-        feet_z = []
+        heights = np.zeros((self.n_steps, n, len(core.robot.feet)))  # every world's feet, for the gait
         for t in range(self.n_steps):
             actions = np.asarray(agent.draw_action(obs)).reshape(n, -1)
             obs, _, absorbing, info = env.step(actions, mask=alive)
@@ -108,8 +109,7 @@ class WalkingEvaluator:
             speed_sum += np.where(alive, np.sum(velocity * direction, axis=1), 0.0)
             height_sum += np.where(alive, core.qpos[:, self._z], 0.0)
             contacts[t + 1] = view.foot_contacts & alive[:, None]
-            if self.record_world is not None:
-                feet_z.append(view.site_positions(core.robot.feet)[self.record_world, :, 2].copy())
+            heights[t] = view.site_positions(core.robot.feet)[..., 2]
             length += alive
             alive &= ~(absorbing | info["timeout"])
             if not alive.any():
@@ -122,10 +122,12 @@ class WalkingEvaluator:
         if self.record_world is not None:
             w = self.record_world
             self.recording = {
-                "feet_z": np.asarray(feet_z)[: length[w]],
+                "feet_z": heights[: length[w], w],
                 "contacts": contacts[1 : length[w] + 1, w],
                 "dt": np.asarray(core.dt),
             }
+        from mushroom_loco.evaluation.gait import gait_metrics, gait_score, mean_gait_metrics
+
         metrics = {
             "R": float(r_sum.mean()),
             "R_min": float(r_sum.min()),
@@ -141,4 +143,12 @@ class WalkingEvaluator:
                 for foot, r in zip(core.robot.feet, rates.mean(0))
             }
         )
+        gaits = [
+            gait_metrics(contacts[1 : length[i] + 1, i], heights[: length[i], i], core.dt)
+            for i in range(n)
+            if length[i] >= 2
+        ]
+        gait = mean_gait_metrics(gaits)
+        metrics.update({key: gait[key] for key in GAIT_KEYS if key in gait})
+        metrics["R_gait"] = gait_score(metrics["R"], gait) if gait else 0.0
         return metrics

@@ -43,7 +43,7 @@ from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
 ALGORITHMS = {"GAILfO": False, "VAILfO": True, "AMP": False, "AMP_BCE": False}  # name -> variational
 AIR_TIME_THRESHOLD = 0.25  # s: the MPC expert's swings last 0.2 s (trot period 0.5 s, duty 0.6)
 TRACKING = "tracking"  # no discriminator: the env tracks the expert's gait cycles (a1_reference)
-BEST_METRICS = {"R": "max", "episode_length": "max"}
+BEST_METRICS = {"R": "max", "episode_length": "max", "R_gait": "max"}  # R_gait: evaluation/gait.py
 RESUMABLE_KEYS = ("n_epochs", "checkpoint_every", "torch_threads", "results_dir", "physics_threads")
 
 # Our fast configuration (docs/results/time_to_walk: the one-change-at-a-time table behind it):

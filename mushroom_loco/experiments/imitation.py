@@ -54,7 +54,13 @@ __all__ = [
 ALGORITHMS: Registry[type[AdversarialImitation]] = Registry("algorithm")
 for _algo in (GAIL, GAILfO, VAIL, VAILfO, AMP, AMP_BCE):
     ALGORITHMS.register(_algo.__name__, _algo)
-BEST_METRICS = {"R_stochastic": "max", "R_deterministic": "max"}
+# R_gait_*: R discounted for an aperiodic or bouncing gait (evaluation/gait.py)
+BEST_METRICS = {
+    "R_stochastic": "max",
+    "R_deterministic": "max",
+    "R_gait_stochastic": "max",
+    "R_gait_deterministic": "max",
+}
 
 # The experiment's hyper-parameters are the fields of these configs, as keyword arguments
 # ``<prefix><field>`` (tuples as comma-separated strings, e.g. policy_actor_hidden="512,256");

@@ -457,6 +457,9 @@ class LocoWorlds:
                 if len(due):
                     hook.on_interval(self, due)
         view = self.view() if self._view is None else view
+        if getattr(self, "record_feet", False):  # set by evaluations that judge the gait
+            info["foot_contacts"] = view.foot_contacts.copy()
+            info["foot_heights"] = view.site_positions(self.robot.feet)[..., 2].copy()
         stepped = None if mask is None else active  # noise only for the worlds that stepped
         obs = self.observation(view, self.rngs, stepped)
         for group, observation in self.observations.items():

@@ -86,11 +86,17 @@ class ImitationTrainer:
 
     def evaluate(self) -> dict:
         row = {}
-        for mode in ("stochastic", "deterministic"):
-            self.agent.deterministic = mode == "deterministic"
-            data, info = self.core.evaluate(n_episodes=self.n_eval_episodes, quiet=True, get_env_info=True)
-            metrics = episode_metrics(data, info, self.env.info.gamma)
-            row.update({f"{key}_{mode}": value for key, value in metrics.items()})
+        self.env.core.record_feet = True  # the gait's numbers from the evaluation episodes
+        try:
+            for mode in ("stochastic", "deterministic"):
+                self.agent.deterministic = mode == "deterministic"
+                data, info = self.core.evaluate(
+                    n_episodes=self.n_eval_episodes, quiet=True, get_env_info=True
+                )
+                metrics = episode_metrics(data, info, self.env.info.gamma, dt=self.env.core.dt)
+                row.update({f"{key}_{mode}": value for key, value in metrics.items()})
+        finally:
+            self.env.core.record_feet = False
         self.agent.deterministic = False
         self.env.core.finished_episodes.clear()  # evaluation episodes are not training episodes
         row.update(discriminator_stats(self.agent.fit_log[self._fits_before :]))
