@@ -1,0 +1,241 @@
+"""Soft actor-critic (Haarnoja et al. 2018, the automatic-temperature version) as a mushroom-rl
+``Agent`` for one env (``Core``) or N batched worlds (``VectorCore``), the off-policy learner of
+``dac.py``. One file, rsl_rl style: config, networks, replay buffer, the update.
+
+Off-policy data is stored once and used many times: each fit adds its transitions to the replay
+buffer and takes ``updates_per_step`` gradient steps per transition added (once ``warmup``
+transitions are stored; before, actions are uniform in the action box). Rewards come from the
+dataset, or, when a ``reward_model(states, actions, next_states)`` is set, are computed when a
+minibatch is drawn — the current discriminator's opinion of old transitions, as DAC needs.
+
+Episodes that end by a fall (``absorbing``) do not bootstrap; time-outs (``last`` without
+``absorbing``) do, from the stored next state. With ``absorbing_state=True`` falls lead instead into
+an absorbing state (DAC, Kostrikov et al. 2019): observations get an indicator column (0 on real
+states), a fall's transition (s, a, s_abs) and the absorbing self-loop (s_abs, a, s_abs) are stored
+as non-terminal, so what falling is worth is learned from the reward of being absorbed.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from mushroom_rl.core import Agent, MDPInfo
+from mushroom_rl.utils.dataset import parse_dataset
+
+from mushroom_loco.algorithms.networks import mlp
+
+
+@dataclass(frozen=True)
+class SACConfig:
+    """SAC's settings; the defaults are the paper's (256-256 ReLU nets, Adam 3e-4, batch 256,
+    τ 0.005, target entropy −|A|)."""
+
+    actor_hidden: tuple[int, ...] = (256, 256)
+    critic_hidden: tuple[int, ...] = (256, 256)
+    activation: str = "relu"
+    lr: float = 3e-4
+    batch_size: int = 256
+    tau: float = 0.005
+    replay_size: int = 1_000_000
+    warmup: int = 5_000  # transitions stored (with uniform actions) before the first update
+    updates_per_step: float = 1.0  # gradient steps per transition added
+    init_temperature: float = 0.1
+    target_entropy: float | None = None  # None: −|A|
+
+    def __post_init__(self) -> None:
+        if min(self.lr, self.batch_size, self.replay_size, self.tau) <= 0 or self.warmup < 0:
+            raise ValueError(
+                f"SACConfig needs positive lr, batch_size, replay_size, tau and warmup >= 0: {self}"
+            )
+        if self.updates_per_step <= 0 or self.init_temperature <= 0:
+            raise ValueError(f"SACConfig needs updates_per_step > 0 and init_temperature > 0: {self}")
+
+
+class TransitionBuffer:
+    """A ring buffer of (s, a, s', done) rows, rewards optional (a reward model may replace them)."""
+
+    def __init__(self, capacity: int, obs_dim: int, act_dim: int) -> None:
+        self.capacity, self.n_added = int(capacity), 0
+        self.states = np.zeros((self.capacity, obs_dim), np.float32)
+        self.actions = np.zeros((self.capacity, act_dim), np.float32)
+        self.rewards = np.zeros(self.capacity, np.float32)
+        self.next_states = np.zeros((self.capacity, obs_dim), np.float32)
+        self.dones = np.zeros(self.capacity, np.float32)
+
+    def __len__(self) -> int:
+        return min(self.n_added, self.capacity)
+
+    def add(self, states, actions, rewards, next_states, dones) -> None:
+        slots = (self.n_added + np.arange(len(states))) % self.capacity
+        for array, values in zip(
+            (self.states, self.actions, self.rewards, self.next_states, self.dones),
+            (states, actions, rewards, next_states, dones),
+        ):
+            array[slots] = values
+        self.n_added += len(states)
+
+    def sample(self, n: int, rng: np.random.Generator) -> tuple[np.ndarray, ...]:
+        idx = rng.integers(len(self), size=n)
+        return self.states[idx], self.actions[idx], self.rewards[idx], self.next_states[idx], self.dones[idx]
+
+
+class SquashedGaussianActor(torch.nn.Module):
+    """π(a|s): tanh of a Gaussian, scaled into the action box; log-probabilities with the tanh term."""
+
+    def __init__(self, obs_dim: int, act_dim: int, config: SACConfig, low: np.ndarray, high: np.ndarray):
+        super().__init__()
+        self.body = mlp(obs_dim, 2 * act_dim, config.actor_hidden, config.activation)
+        self.register_buffer("centre", torch.as_tensor((high + low) / 2, dtype=torch.float32))
+        self.register_buffer("half_range", torch.as_tensor((high - low) / 2, dtype=torch.float32))
+
+    def forward(self, obs: torch.Tensor, deterministic: bool = False, generator=None):
+        mean, log_std = self.body(obs).chunk(2, dim=-1)
+        log_std = log_std.clamp(-20.0, 2.0)
+        if deterministic:
+            u = mean
+        else:
+            noise = torch.randn(mean.shape, generator=generator)
+            u = mean + log_std.exp() * noise
+        squashed = torch.tanh(u)
+        log_prob = (-0.5 * ((u - mean) / log_std.exp()) ** 2 - log_std - 0.5 * np.log(2 * np.pi)).sum(-1)
+        log_prob = log_prob - torch.log(self.half_range * (1 - squashed.pow(2)) + 1e-6).sum(-1)
+        return self.centre + self.half_range * squashed, log_prob
+
+
+class SAC(Agent):
+    """SAC on a mushroom-rl env (see the module docstring).
+
+    Args:
+        mdp_info (MDPInfo): the env's info (a bounded action box);
+        config (SACConfig, None): the settings;
+        absorbing_state (bool, False): DAC's absorbing state instead of terminal falls;
+        seed (int, 0): seeds the actor's noise, the minibatches and the warm-up actions.
+    """
+
+    def __init__(
+        self, mdp_info: MDPInfo, config: SACConfig | None = None, absorbing_state: bool = False, seed: int = 0
+    ) -> None:
+        super().__init__(mdp_info, None)
+        self.config = config or SACConfig()
+        low, high = np.asarray(mdp_info.action_space.low), np.asarray(mdp_info.action_space.high)
+        if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high)) and np.all(high > low)):
+            raise ValueError(f"SAC squashes actions into a bounded box; the env's is [{low}, {high}]")
+        self.obs_dim = int(mdp_info.observation_space.shape[0]) + int(absorbing_state)
+        self.act_dim = int(low.shape[0])
+        self.absorbing_state, self.gamma = bool(absorbing_state), float(mdp_info.gamma)
+        self.low, self.high = low.astype(np.float32), high.astype(np.float32)
+        c = self.config
+        self.actor = SquashedGaussianActor(self.obs_dim, self.act_dim, c, low, high)
+        self.critics = torch.nn.ModuleList(
+            mlp(self.obs_dim + self.act_dim, 1, c.critic_hidden, c.activation) for _ in range(2)
+        )
+        self.target_critics = copy.deepcopy(self.critics).requires_grad_(False)
+        self.log_alpha = torch.tensor(float(np.log(c.init_temperature)), requires_grad=True)
+        self.target_entropy = -float(self.act_dim) if c.target_entropy is None else float(c.target_entropy)
+        self.actor_optimizer = torch.optim.Adam(self.actor.parameters(), lr=c.lr)
+        self.critic_optimizer = torch.optim.Adam(self.critics.parameters(), lr=c.lr)
+        self.alpha_optimizer = torch.optim.Adam([self.log_alpha], lr=c.lr)
+        self.buffer = TransitionBuffer(c.replay_size, self.obs_dim, self.act_dim)
+        self.rng = np.random.default_rng(seed)
+        self.generator = torch.Generator().manual_seed(int(seed))
+        self.reward_model = None  # (states, actions, next_states) -> rewards, set by DAC
+        self.deterministic = False
+        self._pending_updates = 0.0
+        self.fit_log: list[dict] = []
+
+    # acting ----------------------------------------------------------------------------------
+    def with_indicator(self, obs: np.ndarray, value: float = 0.0) -> np.ndarray:
+        """Observations with the absorbing indicator column when the absorbing state is on."""
+        obs = np.asarray(obs, dtype=np.float32)
+        if not self.absorbing_state:
+            return obs
+        return np.concatenate([obs, np.full((*obs.shape[:-1], 1), value, np.float32)], axis=-1)
+
+    def draw_action(self, state: np.ndarray) -> np.ndarray:
+        single = np.ndim(state) == 1
+        obs = np.atleast_2d(self.with_indicator(state))
+        if not self.deterministic and self.buffer.n_added < self.config.warmup:
+            actions = self.rng.uniform(self.low, self.high, (len(obs), self.act_dim))
+        else:
+            with torch.no_grad():
+                actions = self.actor(torch.as_tensor(obs), self.deterministic, self.generator)[0].numpy()
+        return actions[0] if single else actions
+
+    def episode_start(self) -> None:
+        pass
+
+    # learning --------------------------------------------------------------------------------
+    def fit(self, dataset: list, **info) -> None:
+        states, actions, rewards, next_states, absorbing, _ = parse_dataset(dataset)
+        self.store(states, actions, rewards, next_states, absorbing.astype(bool))
+        if len(self.buffer) < max(self.config.warmup, self.config.batch_size):
+            return
+        self._pending_updates += self.config.updates_per_step * len(states)
+        n_updates, self._pending_updates = int(self._pending_updates), self._pending_updates % 1.0
+        logs = [self.update() for _ in range(n_updates)]
+        if logs:
+            self.fit_log.append({key: float(np.mean([log[key] for log in logs])) for key in logs[0]})
+
+    def store(self, states, actions, rewards, next_states, absorbing) -> None:
+        """Add transitions; falls become non-terminal moves into the absorbing state when it is on."""
+        s, s2 = self.with_indicator(states), self.with_indicator(next_states)
+        dones = absorbing.astype(np.float32)
+        a = np.asarray(actions, np.float32)
+        r = np.asarray(rewards, np.float32)
+        if self.absorbing_state and absorbing.any():
+            absorbed = self.with_indicator(np.zeros((int(absorbing.sum()), self.obs_dim - 1)), 1.0)
+            s2[absorbing] = absorbed
+            dones = np.zeros_like(dones)
+            loop_actions = self.rng.uniform(self.low, self.high, (len(absorbed), self.act_dim))
+            s, a, r = (
+                np.concatenate([s, absorbed]),
+                np.concatenate([a, loop_actions]),
+                np.concatenate([r, np.zeros(len(absorbed), np.float32)]),
+            )
+            s2, dones = (
+                np.concatenate([s2, absorbed]),
+                np.concatenate([dones, np.zeros(len(absorbed), np.float32)]),
+            )
+        self.buffer.add(s, a, r, s2, dones)
+
+    def update(self) -> dict[str, float]:
+        c = self.config
+        s, a, r, s2, done = self.buffer.sample(c.batch_size, self.rng)
+        if self.reward_model is not None:
+            r = np.asarray(self.reward_model(s, a, s2), np.float32)
+        s, a, r, s2, done = (torch.as_tensor(x) for x in (s, a, r, s2, done))
+        alpha = self.log_alpha.exp().detach()
+        with torch.no_grad():
+            a2, log_p2 = self.actor(s2, generator=self.generator)
+            q2 = torch.min(*(q(torch.cat([s2, a2], -1)).squeeze(-1) for q in self.target_critics))
+            target = r + self.gamma * (1.0 - done) * (q2 - alpha * log_p2)
+        sa = torch.cat([s, a], -1)
+        critic_loss = sum(torch.nn.functional.mse_loss(q(sa).squeeze(-1), target) for q in self.critics)
+        self.critic_optimizer.zero_grad()
+        critic_loss.backward()
+        self.critic_optimizer.step()
+
+        new_a, log_p = self.actor(s, generator=self.generator)
+        q_new = torch.min(*(q(torch.cat([s, new_a], -1)).squeeze(-1) for q in self.critics))
+        actor_loss = (alpha * log_p - q_new).mean()
+        self.actor_optimizer.zero_grad()
+        actor_loss.backward()
+        self.actor_optimizer.step()
+        alpha_loss = -(self.log_alpha * (log_p.detach() + self.target_entropy)).mean()
+        self.alpha_optimizer.zero_grad()
+        alpha_loss.backward()
+        self.alpha_optimizer.step()
+        with torch.no_grad():
+            for q, q_target in zip(self.critics, self.target_critics):
+                for p, p_target in zip(q.parameters(), q_target.parameters()):
+                    p_target.mul_(1.0 - c.tau).add_(c.tau * p)
+        return {
+            "critic_loss": float(critic_loss.detach()),
+            "actor_loss": float(actor_loss.detach()),
+            "alpha": float(alpha),
+            "entropy": float(-log_p.detach().mean()),
+            "reward": float(r.mean()),
+        }

@@ -1,0 +1,118 @@
+"""Off-policy imitation from observation (algorithms/sac.py, algorithms/dac.py): DAC's absorbing
+state and time-outs in a hand-built buffer, a discriminator that sees only (s, s'), and a point-mass
+run that imitates the expert without a reward."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from mushroom_rl.core import MDPInfo
+from mushroom_rl.utils.spaces import Box
+from point_mass_imitation import mean_return, point_mass_task
+
+from mushroom_loco.algorithms.dac import DACfO
+from mushroom_loco.algorithms.demonstrations import DemonstrationError, Demonstrations
+from mushroom_loco.algorithms.sac import SAC, SACConfig
+
+SMALL = SACConfig(
+    actor_hidden=(64, 64), critic_hidden=(64, 64), warmup=1000, batch_size=128, replay_size=100_000
+)
+
+
+def info(obs_dim: int = 3, act_dim: int = 2, gamma: float = 0.99) -> MDPInfo:
+    return MDPInfo(
+        Box(-np.ones(obs_dim), np.ones(obs_dim)), Box(-np.ones(act_dim), np.ones(act_dim)), gamma, 100
+    )
+
+
+def transitions(absorbing: list[bool], last: list[bool], obs_dim: int = 3):
+    """A mushroom-rl dataset of len(absorbing) transitions with states 1, 2, ... in every entry."""
+    out = []
+    for k, (fell, ended) in enumerate(zip(absorbing, last)):
+        s = np.full(obs_dim, k + 1.0)
+        out.append((s, np.full(2, 0.5), float(k), s + 0.5, fell, ended))
+    return out
+
+
+def test_falls_lead_into_the_absorbing_state_and_time_outs_bootstrap():
+    """The middle transition falls, the last times out: the fall is stored as the move into the
+    absorbing state (indicator 1, zeros) plus its self-loop, both non-terminal; the time-out keeps
+    its real next state and is not terminal either; real states carry the indicator 0."""
+    agent = SAC(info(), SMALL, absorbing_state=True)
+    agent.store(*_parsed(transitions([False, True, False], [False, True, True])))
+    buffer = agent.buffer
+    assert len(buffer) == 4  # three transitions and one absorbing self-loop
+    np.testing.assert_array_equal(buffer.states[:3, -1], 0.0)
+    np.testing.assert_array_equal(buffer.next_states[1], [0.0, 0.0, 0.0, 1.0])  # s_abs
+    np.testing.assert_array_equal(buffer.states[3], [0.0, 0.0, 0.0, 1.0])
+    np.testing.assert_array_equal(buffer.next_states[3], [0.0, 0.0, 0.0, 1.0])  # s_abs -> s_abs
+    np.testing.assert_array_equal(buffer.dones[:4], 0.0)
+    np.testing.assert_array_equal(buffer.next_states[2], [3.5, 3.5, 3.5, 0.0])  # time-out: real s'
+    plain = SAC(info(), SMALL)
+    plain.store(*_parsed(transitions([False, True, False], [False, True, True])))
+    np.testing.assert_array_equal(plain.buffer.dones[:3], [0.0, 1.0, 0.0])  # a fall ends the bootstrap
+    assert len(plain.buffer) == 3 and plain.buffer.states.shape[1] == 3
+
+
+def _parsed(dataset):
+    from mushroom_rl.utils.dataset import parse_dataset
+
+    states, actions, rewards, next_states, absorbing, _ = parse_dataset(dataset)
+    return states, actions, rewards, next_states, absorbing.astype(bool)
+
+
+def test_the_discriminator_sees_only_state_pairs_and_scores_the_absorbing_state():
+    rng = np.random.default_rng(0)
+    demos = Demonstrations(states=rng.normal(size=(200, 3)), next_states=rng.normal(size=(200, 3)))
+    agent = DACfO(info(), demos, SMALL)
+    assert agent.features.size == 2 * (3 + 1)  # (s, s') with the indicator; no action
+    s, s2 = agent.with_indicator(rng.normal(size=(5, 3))), agent.with_indicator(rng.normal(size=(5, 3)))
+    np.testing.assert_array_equal(
+        agent.style_reward(s, np.zeros((5, 2)), s2), agent.style_reward(s, np.ones((5, 2)), s2)
+    )
+    absorbed = agent.with_indicator(np.zeros((1, 3)), 1.0)
+    assert np.isfinite(agent.style_reward(absorbed, np.zeros((1, 2)), absorbed)).all()
+    # the rewards SAC learns from are the discriminator's, recomputed when a minibatch is drawn
+    agent.store(*_parsed(transitions([False, True, False], [False, True, True])))
+    assert agent.discriminator.replay is not None and len(agent.discriminator.replay) == 4
+    with pytest.raises(DemonstrationError, match="3 features"):
+        DACfO(info(), Demonstrations(states=np.zeros((5, 4)), next_states=np.zeros((5, 4))), SMALL)
+
+
+def test_sac_needs_a_bounded_action_box_and_sane_settings():
+    unbounded = MDPInfo(
+        Box(-np.ones(3), np.ones(3)), Box(-np.inf * np.ones(2), np.inf * np.ones(2)), 0.99, 10
+    )
+    with pytest.raises(ValueError, match="bounded box"):
+        SAC(unbounded)
+    with pytest.raises(ValueError, match="updates_per_step"):
+        SACConfig(updates_per_step=0.0)
+
+
+def test_batched_actions_and_the_warm_up():
+    agent = SAC(info(), SMALL, seed=1)
+    assert agent.draw_action(np.zeros(3)).shape == (2,)
+    assert agent.draw_action(np.zeros((7, 3))).shape == (7, 2)  # N worlds at once (VectorCore)
+    agent.deterministic = True  # the deterministic policy acts with the actor, also in the warm-up
+    a = agent.draw_action(np.zeros((2, 3)))
+    np.testing.assert_array_equal(a[0], a[1])
+
+
+@pytest.mark.learning
+def test_dacfo_imitates_the_point_mass_expert_without_a_reward():
+    """From 50 expert episodes of (s, s') only, no reward: score (J − J_random)/(J_expert − J_random)
+    ≥ 0.85 within 12 k steps (measured: 0.90 at 9 k, 1.02 at 12 k; SAC on the true reward: 0.99 at 4 k)."""
+    from mushroom_rl.core import Core
+
+    torch.set_num_threads(1)
+    task = point_mass_task(0)
+    agent = DACfO(task.env.info, task.demonstrations, SMALL, seed=0)
+    core = Core(agent, task.env)
+    scores = []
+    for _ in range(12):
+        core.learn(n_steps=1000, n_steps_per_fit=50, quiet=True)
+        agent.deterministic = True
+        scores.append((mean_return(agent, task.env) - task.j_random) / (task.j_expert - task.j_random))
+        agent.deterministic = False
+    assert max(scores[8:]) >= 0.85, scores
