@@ -128,7 +128,7 @@ def test_train_help_lists_the_experiments_and_each_experiments_options(capsys):
     assert "--method METHOD apex | motion_imitation | single_critic" in text
 
 
-@pytest.mark.parametrize("module", ["imitation", "apex"])
+@pytest.mark.parametrize("module", ["imitation", "apex", "off_policy_imitation"])
 def test_every_experiment_option_has_a_help_line(module):
     import importlib
 

@@ -116,3 +116,30 @@ def test_dacfo_imitates_the_point_mass_expert_without_a_reward():
         scores.append((mean_return(agent, task.env) - task.j_random) / (task.j_expert - task.j_random))
         agent.deterministic = False
     assert max(scores[8:]) >= 0.85, scores
+
+
+def test_the_off_policy_experiment_writes_a_run_whose_agent_loads(tmp_path):
+    from mushroom_loco.environments import LocoEnv
+    from mushroom_loco.experiments.off_policy_imitation import experiment
+
+    row = experiment(
+        n_epochs=2,
+        n_steps_per_epoch=200,
+        n_steps_per_fit=50,
+        n_eval_episodes=1,
+        expert_samples=300,
+        expert_noise_seeds=1,
+        checkpoint_every=1,
+        sac_warmup=100,
+        sac_batch_size=32,
+        sac_replay_size=5_000,
+        results_dir=str(tmp_path),
+    )
+    assert {"R_deterministic", "R_gait_stochastic", "disc_acc_expert", "imitation_reward"} <= set(row)
+    agent = SAC.load(tmp_path / "0" / "agent_best.pt")
+    agent.deterministic = True
+    env = LocoEnv.make("UnitreeA1.straight.torque", seed=0)
+    action = agent.draw_action(env.reset())
+    assert action.shape == (12,) and np.all(np.abs(action) <= 1.0)
+    with pytest.raises(TypeError, match="did you mean 'sac_warmup'"):
+        experiment(sac_warmpu=10, results_dir=str(tmp_path / "typo"))

@@ -87,6 +87,18 @@ class DACfO(SAC):
         self.reward_model = self.style_reward
         self.disc_log: list[dict] = []
 
+    def fit(self, dataset: list, **info) -> None:
+        """SAC's fit; its log entry gets the discriminator's statistics of this fit's update."""
+        n_disc = len(self.disc_log)
+        super().fit(dataset, **info)
+        entry = self.fit_log[-1]
+        updates = self.disc_log[n_disc:]
+        for key in ("disc_loss", "disc_acc_expert", "disc_acc_policy", "disc_kl", "beta"):
+            if updates and key in updates[0]:
+                entry[key] = float(np.mean([u[key] for u in updates]))
+        if "reward" in entry:
+            entry["imitation_reward"] = entry["reward"]
+
     def style_reward(self, states: np.ndarray, actions: np.ndarray, next_states: np.ndarray) -> np.ndarray:
         return self.discriminator.reward(self.features(states, None, next_states))
 

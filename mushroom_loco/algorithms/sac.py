@@ -18,14 +18,23 @@ as non-terminal, so what falling is worth is learned from the reward of being ab
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
 
 import numpy as np
 import torch
 from mushroom_rl.core import Agent, MDPInfo
 from mushroom_rl.utils.dataset import parse_dataset
 
+from mushroom_loco.algorithms.checkpoint import (
+    CheckpointError,
+    load_checkpoint,
+    mdp_info_from_state,
+    mdp_info_state,
+    save_checkpoint,
+)
 from mushroom_loco.algorithms.networks import mlp
+from mushroom_loco.utils.memory import check_fits
 
 
 @dataclass(frozen=True)
@@ -33,17 +42,24 @@ class SACConfig:
     """SAC's settings; the defaults are the paper's (256-256 ReLU nets, Adam 3e-4, batch 256,
     τ 0.005, target entropy −|A|)."""
 
-    actor_hidden: tuple[int, ...] = (256, 256)
-    critic_hidden: tuple[int, ...] = (256, 256)
-    activation: str = "relu"
-    lr: float = 3e-4
-    batch_size: int = 256
-    tau: float = 0.005
-    replay_size: int = 1_000_000
-    warmup: int = 5_000  # transitions stored (with uniform actions) before the first update
-    updates_per_step: float = 1.0  # gradient steps per transition added
-    init_temperature: float = 0.1
-    target_entropy: float | None = None  # None: −|A|
+    actor_hidden: tuple[int, ...] = field(default=(256, 256), metadata={"help": "actor hidden layer sizes"})
+    critic_hidden: tuple[int, ...] = field(
+        default=(256, 256), metadata={"help": "hidden sizes of each Q net"}
+    )
+    activation: str = field(default="relu", metadata={"help": "activation of the hidden layers"})
+    lr: float = field(default=3e-4, metadata={"help": "Adam learning rate of actor, critics and temperature"})
+    batch_size: int = field(default=256, metadata={"help": "transitions per gradient step"})
+    tau: float = field(default=0.005, metadata={"help": "Polyak rate of the target critics"})
+    replay_size: int = field(default=1_000_000, metadata={"help": "transitions the replay buffer keeps"})
+    warmup: int = field(
+        default=5_000,
+        metadata={"help": "transitions stored (uniform random actions) before the first update"},
+    )
+    updates_per_step: float = field(default=1.0, metadata={"help": "gradient steps per transition added"})
+    init_temperature: float = field(default=0.1, metadata={"help": "initial entropy temperature α"})
+    target_entropy_per_dim: float = field(
+        default=-1.0, metadata={"help": "target entropy per action dimension (−1: SAC's −|A|)"}
+    )
 
     def __post_init__(self) -> None:
         if min(self.lr, self.batch_size, self.replay_size, self.tau) <= 0 or self.warmup < 0:
@@ -134,10 +150,12 @@ class SAC(Agent):
         )
         self.target_critics = copy.deepcopy(self.critics).requires_grad_(False)
         self.log_alpha = torch.tensor(float(np.log(c.init_temperature)), requires_grad=True)
-        self.target_entropy = -float(self.act_dim) if c.target_entropy is None else float(c.target_entropy)
+        self.target_entropy = c.target_entropy_per_dim * float(self.act_dim)
         self.actor_optimizer = torch.optim.Adam(self.actor.parameters(), lr=c.lr)
         self.critic_optimizer = torch.optim.Adam(self.critics.parameters(), lr=c.lr)
         self.alpha_optimizer = torch.optim.Adam([self.log_alpha], lr=c.lr)
+        row_bytes = 4 * (2 * self.obs_dim + self.act_dim + 2)
+        check_fits("replay transitions", c.replay_size, row_bytes, name="replay_size")
         self.buffer = TransitionBuffer(c.replay_size, self.obs_dim, self.act_dim)
         self.rng = np.random.default_rng(seed)
         self.generator = torch.Generator().manual_seed(int(seed))
@@ -169,15 +187,18 @@ class SAC(Agent):
 
     # learning --------------------------------------------------------------------------------
     def fit(self, dataset: list, **info) -> None:
+        """Store the transitions, then the gradient steps they are due; one ``fit_log`` entry per fit
+        (empty while warming up)."""
         states, actions, rewards, next_states, absorbing, _ = parse_dataset(dataset)
         self.store(states, actions, rewards, next_states, absorbing.astype(bool))
-        if len(self.buffer) < max(self.config.warmup, self.config.batch_size):
-            return
-        self._pending_updates += self.config.updates_per_step * len(states)
-        n_updates, self._pending_updates = int(self._pending_updates), self._pending_updates % 1.0
-        logs = [self.update() for _ in range(n_updates)]
-        if logs:
-            self.fit_log.append({key: float(np.mean([log[key] for log in logs])) for key in logs[0]})
+        logs = []
+        if len(self.buffer) >= max(self.config.warmup, self.config.batch_size):
+            self._pending_updates += self.config.updates_per_step * len(states)
+            n_updates, self._pending_updates = int(self._pending_updates), self._pending_updates % 1.0
+            logs = [self.update() for _ in range(n_updates)]
+        self.fit_log.append(
+            {key: float(np.mean([log[key] for log in logs])) for key in (logs[0] if logs else ())}
+        )
 
     def store(self, states, actions, rewards, next_states, absorbing) -> None:
         """Add transitions; falls become non-terminal moves into the absorbing state when it is on."""
@@ -239,3 +260,39 @@ class SAC(Agent):
             "entropy": float(-log_p.detach().mean()),
             "reward": float(r.mean()),
         }
+
+    # saving ----------------------------------------------------------------------------------
+    def save(self, path: str | Path, full_save: bool = False) -> Path:
+        """The networks and the temperature (``full_save``: optimizers and replay buffer too) as a
+        weights-only torch file; ``load`` gives an agent that acts as this one."""
+        payload = {
+            "agent_class": type(self).__name__,
+            "config": asdict(self.config),
+            "absorbing_state": self.absorbing_state,
+            "mdp_info": mdp_info_state(self.mdp_info),
+            "actor": self.actor.state_dict(),
+            "critics": self.critics.state_dict(),
+            "target_critics": self.target_critics.state_dict(),
+            "log_alpha": self.log_alpha.detach().clone(),
+        }
+        return save_checkpoint(path, payload)
+
+    @classmethod
+    def load(cls, path: str | Path) -> SAC:
+        payload = load_checkpoint(path)
+        if payload["agent_class"] not in ("SAC", "DACfO"):
+            raise CheckpointError(f"{path} holds a {payload['agent_class']} agent, not a SAC agent")
+        config = payload["config"]
+        config = SACConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in config.items()})
+        # an agent to act with: no replay memory to speak of
+        agent = SAC(
+            mdp_info_from_state(payload["mdp_info"]),
+            replace(config, replay_size=1),
+            payload["absorbing_state"],
+        )
+        agent.actor.load_state_dict(payload["actor"])
+        agent.critics.load_state_dict(payload["critics"])
+        agent.target_critics.load_state_dict(payload["target_critics"])
+        agent.log_alpha.data.copy_(payload["log_alpha"])
+        agent.buffer.n_added = agent.config.warmup  # acts with its actor, not the warm-up's uniform draws
+        return agent

@@ -29,6 +29,10 @@ EXPERIMENTS = {
         "mushroom_loco.experiments.apex",
         "the APEX study: multi-critic PPO with a decaying action prior on the Go2 (and its baselines)",
     ),
+    "off_policy": Experiment(
+        "mushroom_loco.experiments.off_policy_imitation",
+        "off-policy imitation from observation (DACfO: SAC on a discriminator of (s, s')) on the A1",
+    ),
 }
 
 

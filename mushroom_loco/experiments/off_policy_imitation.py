@@ -1,0 +1,160 @@
+"""Off-policy imitation from observation on the A1 (issue 28): DACfO (``algorithms/dac.py``: SAC on
+the reward of a discriminator of (s, s'), DAC's absorbing state) on the thesis's task and control,
+no task reward, the thesis's metrics every epoch — to see how many fewer samples than the on-policy
+VAILfO-TRPO it needs to walk.
+
+    python -m mushroom_loco.experiments.off_policy_imitation --env_name UnitreeA1.straight.torque --seed 0
+
+The same run folder as ``experiments.imitation`` (``config.json``, ``metrics.csv``, checkpoints that
+resume exactly, ``agent_best.pt`` by ``best_metric``); agent files are SAC's weights-only torch files
+(``SAC.load``). ``n_envs`` > 1 collects from N batched worlds (``VectorCore``).
+"""
+
+
+import inspect
+from functools import partial
+from pathlib import Path
+
+from mushroom_rl.core import Core
+
+from mushroom_loco.algorithms.dac import DAC_DISCRIMINATOR, DACfO
+from mushroom_loco.algorithms.demonstrations import Demonstrations
+from mushroom_loco.algorithms.sac import SACConfig
+from mushroom_loco.algorithms.vector_core import VectorCore, check_step_counts
+from mushroom_loco.environments import LocoEnv
+from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.experiments.common.demonstrations import demonstrations_for
+from mushroom_loco.experiments.common.options import HyperParameters
+from mushroom_loco.experiments.common.runner import check_counts
+from mushroom_loco.experiments.common.study import physics_options, run_study
+from mushroom_loco.experiments.common.trainers import ImitationTrainer
+from mushroom_loco.experiments.imitation import BEST_METRICS
+
+__all__ = ["HYPER_PARAMETERS", "OffPolicyTrainer", "experiment"]
+
+# 1 M transitions of the A1's 37-D observation pairs are ~350 MB: a run keeps 500 k
+HYPER_PARAMETERS = HyperParameters({"sac_": SACConfig(replay_size=500_000), "disc_": DAC_DISCRIMINATOR})
+
+
+class OffPolicyTrainer(ImitationTrainer):
+    """``ImitationTrainer`` around a SAC-family agent: its agent files are torch files."""
+
+    agent_suffix = ".pt"
+
+
+def experiment(
+    env_name: str = "UnitreeA1.straight.torque",
+    dataset_path: str = "",
+    expert_backend: str = "mujoco",
+    expert_samples: int = 10_000,
+    expert_noise_seeds: int = 3,
+    n_epochs: int = 100,
+    n_steps_per_epoch: int = 10_000,
+    n_steps_per_fit: int = 50,
+    n_eval_episodes: int = 10,
+    n_envs: int = 1,
+    backend: str = "mujoco",
+    device: str = "",
+    checkpoint_every: int = 10,
+    best_metric: str = "R_deterministic",
+    torch_threads: int = 1,
+    seed: int = 0,
+    results_dir: str = "./logs",
+    **options,
+) -> dict:
+    """One DACfO run; returns the last epoch's metrics. Already ``done`` runs return at once.
+
+    Args:
+        env_name: a UnitreeA1 task (thesis: UnitreeA1.straight.torque);
+        dataset_path: expert dataset (.npz); empty: generate one with the MPC (expert_backend,
+            expert_samples per trajectory, expert_noise_seeds), cached in the run folder;
+        expert_backend: mujoco | pybullet, the MPC expert's simulator;
+        expert_samples: samples per expert trajectory when generating;
+        expert_noise_seeds: noise seeds per direction when generating;
+        n_epochs: epochs of n_steps_per_epoch environment steps;
+        n_steps_per_epoch: environment steps per epoch, a multiple of n_steps_per_fit;
+        n_steps_per_fit: environment steps between fits (each fit takes sac_updates_per_step
+            gradient steps per step; with n_envs worlds, a multiple of n_envs);
+        n_eval_episodes: evaluation episodes per policy (stochastic and deterministic) and epoch;
+        n_envs: 1: one env and mushroom-rl's Core; N: N batched worlds and VectorCore;
+        backend: mujoco | warp, the physics of the envs;
+        device: the warp device ("" its default);
+        checkpoint_every: epochs between agent files and resume checkpoints;
+        best_metric: the metrics.csv column that picks agent_best.pt (R_deterministic,
+            R_stochastic or their gait-weighted R_gait_*);
+        torch_threads: torch CPU threads;
+        seed: seeds the env, the expert data, SAC and the discriminator;
+        results_dir: run folder parent (the run is results_dir/<seed>);
+        **options: hyper-parameters ``sac_<field>`` (``SACConfig``) and ``disc_<field>``
+            (``DiscriminatorConfig``, DAC's by default); other keywords are labels.
+    """
+    arguments = {k: v for k, v in locals().items() if k != "options"}
+    physics = physics_options(arguments)
+    hyper, labels = HYPER_PARAMETERS.split(options, known=inspect.signature(experiment).parameters)
+    sac_config, disc_config = (HYPER_PARAMETERS.config(prefix, hyper) for prefix in ("sac_", "disc_"))
+    check_counts(
+        n_epochs=n_epochs,
+        n_steps_per_epoch=n_steps_per_epoch,
+        n_steps_per_fit=n_steps_per_fit,
+        n_eval_episodes=n_eval_episodes,
+        n_envs=n_envs,
+        checkpoint_every=checkpoint_every,
+        expert_samples=expert_samples,
+        expert_noise_seeds=expert_noise_seeds,
+    )
+    check_step_counts(n_steps_per_epoch, n_steps_per_fit, n_envs, steps_name="n_steps_per_epoch")
+    if best_metric not in BEST_METRICS:
+        raise ValueError(f"best_metric must be one of {sorted(BEST_METRICS)}, got {best_metric!r}")
+    record = {**hyper, "labels": labels}
+    build = partial(
+        _build_trainer,
+        env_name=env_name,
+        sac_config=sac_config,
+        disc_config=disc_config,
+        demonstrations=(dataset_path, expert_backend, expert_samples, expert_noise_seeds),
+        steps=(n_steps_per_epoch, n_steps_per_fit, n_eval_episodes),
+        n_envs=n_envs,
+        seed=seed,
+        physics=physics,
+    )
+    return run_study(arguments, record, BEST_METRICS, build, log=_log)
+
+
+def _build_trainer(
+    run_dir: Path,
+    env_name: str,
+    sac_config: SACConfig,
+    disc_config,
+    demonstrations: tuple,
+    steps: tuple[int, int, int],
+    n_envs: int,
+    seed: int,
+    physics: dict | None = None,
+) -> OffPolicyTrainer:
+    dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
+    options = physics or {}
+    if n_envs > 1:
+        env = BatchedLocoEnv(env_name, n_envs, seed=seed, dataset=dataset, **options)
+    else:
+        env = LocoEnv.make(env_name, dataset=dataset, seed=seed, **options)
+    demos = Demonstrations.from_trajectories(
+        dataset, lambda qpos, qvel, goal: env.obs_from_state(qpos, qvel, goal, group="policy")
+    )
+    agent = DACfO(env.info, demos, sac_config, disc_config, seed=seed)
+    core = VectorCore(agent, env) if n_envs > 1 else Core(agent, env)
+    return OffPolicyTrainer(agent, env, core, *steps)
+
+
+def _log(row: dict) -> str:
+    return (
+        f"R {row['R_deterministic']:.1f} (stoch {row['R_stochastic']:.1f}), "
+        f"length {row['length_deterministic']:.0f}, {row['env_steps']} steps, {row['wall_time']:.0f} s"
+    )
+
+
+HYPER_PARAMETERS.expose(experiment)
+
+if __name__ == "__main__":
+    from mushroom_loco.experiments.common.command_line import run_experiment
+
+    run_experiment(experiment)
