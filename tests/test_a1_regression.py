@@ -43,14 +43,17 @@ def test_every_batched_world_replays_the_record(case, record):
 
 
 @pytest.mark.learning
-def test_thesis_experiment_gives_the_recorded_curve(tmp_path):
+@pytest.mark.parametrize("batched", [False, True])
+def test_thesis_experiment_gives_the_recorded_curve(tmp_path, batched):
+    """The one-world run (mushroom-rl's Core) and the batched path with N = 1 (BatchedLocoEnv and
+    VectorCore, what runs the thesis's configuration on N worlds) both give the recorded curve."""
     import csv
 
     from a1_cases import CURVE, run_experiment
 
     with CURVE.open() as f:
         expected = [{key: float(value) for key, value in row.items()} for row in csv.DictReader(f)]
-    got = run_experiment(str(tmp_path))
+    got = run_experiment(str(tmp_path), **({"batched": True} if batched else {}))
     assert len(got) == len(expected) == 3
     for got_row, expected_row in zip(got, expected):
         assert set(expected_row) <= set(got_row)  # later columns (the gait's numbers) are new, not changed

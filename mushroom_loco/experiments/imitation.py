@@ -114,6 +114,7 @@ def experiment(
     n_steps_per_fit: int = 1000,
     n_eval_episodes: int = 25,
     n_envs: int = 1,
+    batched: bool = False,
     foot_forces: bool = False,
     backend: str = "mujoco",
     device: str = "",
@@ -140,6 +141,8 @@ def experiment(
         n_steps_per_fit: steps per agent fit (one TRPO/PPO update), a multiple of n_envs;
         n_eval_episodes: episodes per evaluation, of the stochastic and of the deterministic policy;
         n_envs: worlds; > 1 runs the vector core on a batched env;
+        batched: the batched env and the vector core also for n_envs=1 (they give the one-world
+            run's curve bit for bit: the batched path's record test);
         foot_forces: the thesis code's 49-D policy observation (37 + 12 foot contact forces, A1 only);
             the discriminator keeps seeing the 37-D part, as there;
         backend: mujoco | warp, the physics of the envs (warp: MuJoCo Warp);
@@ -159,6 +162,8 @@ def experiment(
             launcher's ``key__`` folders) is a label, only recorded in config.json.
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
+    if not batched:  # not recorded: run folders of before the option hold this configuration
+        arguments.pop("batched")
     physics = physics_options(arguments)
     hyper, labels = HYPER_PARAMETERS.split(options, known=inspect.signature(experiment).parameters)
     policy_config, disc_config = (HYPER_PARAMETERS.config(prefix, hyper) for prefix in ("policy_", "disc_"))
@@ -186,6 +191,7 @@ def experiment(
         demonstrations=(dataset_path, expert_backend, expert_samples, expert_noise_seeds),
         steps=(n_steps_per_epoch, n_steps_per_fit, n_eval_episodes),
         n_envs=n_envs,
+        batched=batched or n_envs > 1,
         foot_forces=foot_forces,
         seed=seed,
         physics=physics,
@@ -202,6 +208,7 @@ def build_trainer(
     demonstrations: tuple[str, str, int, int],
     steps: tuple[int, int, int],
     n_envs: int,
+    batched: bool,
     foot_forces: bool,
     seed: int,
     physics: dict | None = None,
@@ -212,7 +219,7 @@ def build_trainer(
     observations, and the epoch's step counts ``steps`` (per epoch, per fit, evaluation episodes)."""
     dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
     env_options = {"foot_forces": True} if foot_forces else {}
-    env = _make_env(env_name, dataset, n_envs, seed, {**env_options, **(physics or {})})
+    env = _make_env(env_name, dataset, n_envs, batched, seed, {**env_options, **(physics or {})})
     # a fit holds its n_steps_per_fit transitions (s, a, r, s', flags) as float64 arrays, ~2x for copies
     obs_dim, act_dim = env.info.observation_space.shape[0], env.info.action_space.shape[0]
     check_fits("transitions of a fit", steps[1], 16 * (2 * obs_dim + act_dim + 4), name="n_steps_per_fit")
@@ -231,7 +238,7 @@ def build_trainer(
     )
     obs_mask = env.observation.mask(env.observations["disc"].parts) if foot_forces else None
     agent = algo(env.info, demos, policy_config, disc_config, obs_mask=obs_mask, seed=seed)
-    core = VectorCore(agent, env) if n_envs > 1 else Core(agent, env)
+    core = VectorCore(agent, env) if batched else Core(agent, env)
     return ImitationTrainer(agent, env, core, *steps)
 
 
@@ -242,9 +249,9 @@ def _log(row: dict) -> str:
     )
 
 
-def _make_env(env_name: str, dataset, n_envs: int, seed: int, options: dict):
+def _make_env(env_name: str, dataset, n_envs: int, batched: bool, seed: int, options: dict):
     """One ``LocoEnv`` for mushroom-rl's ``Core``, or N batched worlds for ``VectorCore``."""
-    if n_envs > 1:
+    if batched:
         return BatchedLocoEnv(env_name, n_envs, seed=seed, dataset=dataset, **options)
     return LocoEnv.make(env_name, dataset=dataset, seed=seed, **options)
 

@@ -136,11 +136,12 @@ def run_batched(case: str, actions: np.ndarray) -> dict[str, np.ndarray]:
     return out
 
 
-def run_experiment(results_dir: str) -> list[dict]:
-    """The metrics rows of the tiny experiment, without wall time (the one column that varies)."""
+def run_experiment(results_dir: str, **changes) -> list[dict]:
+    """The metrics rows of the tiny experiment (with ``changes`` to its options), without wall time
+    (the one column that varies)."""
     from mushroom_loco.experiments.imitation import experiment, read_metrics
 
-    experiment(dataset_path=str(EXPERT), results_dir=results_dir, **EXPERIMENT)
+    experiment(dataset_path=str(EXPERT), results_dir=results_dir, **{**EXPERIMENT, **changes})
     rows = read_metrics(Path(results_dir) / str(EXPERIMENT["seed"]))
     return [{key: value for key, value in row.items() if key != "wall_time"} for row in rows]
 
