@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from killing import kill_after_checkpoint
+from killing import kill_after_checkpoint, metric_cells
 from scipy import stats
 
 from mushroom_loco.algorithms import DiscriminatorConfig
@@ -130,13 +130,8 @@ def test_killed_run_resumes_to_the_uninterrupted_metrics(expert_path, tmp_path):
     assert f"resuming {tmp_path / 'killed' / '0'} after epoch" in resumed.stdout
     lines = (tmp_path / "killed" / "0" / "metrics.csv").read_text().splitlines()[1:]
     assert [line.split(",")[:2] for line in lines] == [[str(e), str(2000 * e)] for e in (1, 2, 3, 4)]
-    cells = [
-        {k: v for k, v in row.items() if k != "wall_time"} for row in read_metrics(tmp_path / "killed" / "0")
-    ]
-    expected = [
-        {k: v for k, v in row.items() if k != "wall_time"} for row in read_metrics(tmp_path / "whole" / "0")
-    ]
-    assert cells == expected  # cell for cell, as if never interrupted
+    cells = metric_cells(tmp_path / "killed" / "0")  # as strings: a NaN cell (no gait period) equals itself
+    assert cells == metric_cells(tmp_path / "whole" / "0")  # cell for cell, as if never interrupted
     assert (tmp_path / "killed" / "0" / "done").exists()
 
 
@@ -295,6 +290,5 @@ def test_single_world_run_extended_after_a_checkpoint_equals_the_longer_run(expe
     (tmp_path / "extended" / "0" / "done").unlink()
     experiment(n_epochs=3, results_dir=str(tmp_path / "extended"), **common)
     experiment(n_epochs=3, results_dir=str(tmp_path / "whole"), **common)
-    strip = lambda rows: [{k: v for k, v in r.items() if k != "wall_time"} for r in rows]  # noqa: E731
-    got, expected = (strip(read_metrics(tmp_path / name / "0")) for name in ("extended", "whole"))
+    got, expected = (metric_cells(tmp_path / name / "0") for name in ("extended", "whole"))  # NaN == NaN
     assert len(got) == 3 and got == expected
