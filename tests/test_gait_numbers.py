@@ -71,7 +71,31 @@ def test_the_mpc_experts_gait_has_no_double_steps_its_cadence_and_a_period():
         assert 1.6 < metrics["touchdowns_per_s"] < 2.3  # the expert's ≈ 2 touchdowns per foot and second
         assert metrics["gait_period_s"] == pytest.approx(1.0 / 2.0, abs=0.05)
         assert 0.45 < metrics["duty_factor"] < 0.65
+        assert metrics["steps_per_stride"] == pytest.approx(1.0, abs=0.1)  # one touchdown per stride
         assert gait_score(1000.0, metrics) == pytest.approx(1000.0 * metrics["periodicity"])
+
+
+def test_a_foot_stepping_twice_a_stride_is_counted_and_scored_down():
+    """A 0.6 s stride with a full swing (8 cm) and a second, lower step (4 cm, clear of the ground:
+    no bounce) against the same stride with one swing: the period stays the stride's, steps per
+    stride 2 against 1, and the gait score halves."""
+
+    def lift(height: float, n: int) -> np.ndarray:
+        return height * np.sin(np.pi * np.arange(1, n + 1) / (n + 1))
+
+    one = np.concatenate([lift(0.08, 20), np.zeros(40)])
+    two = np.concatenate([lift(0.08, 20), np.zeros(10), lift(0.04, 10), np.zeros(20)])
+    metrics = {}
+    for name, stride in (("one", one), ("two", two)):
+        heights = np.concatenate([np.zeros(10), np.tile(stride, 10)])
+        metrics[name] = gait_metrics((heights < 0.002)[:, None], heights[:, None], DT)
+    assert metrics["one"]["gait_period_s"] == pytest.approx(0.6, abs=DT)
+    assert metrics["two"]["gait_period_s"] == pytest.approx(0.6, abs=DT)
+    assert metrics["one"]["steps_per_stride"] == pytest.approx(1.0, abs=0.1)
+    assert metrics["two"]["steps_per_stride"] == pytest.approx(2.0, abs=0.2)
+    assert metrics["two"]["double_step_fraction"] == 0.0  # a real second step, not a bounce
+    score = {name: gait_score(1000.0, m) for name, m in metrics.items()}
+    assert score["two"] == pytest.approx(score["one"] / 2, rel=0.1)
 
 
 def test_shapes_are_checked():

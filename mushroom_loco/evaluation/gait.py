@@ -11,10 +11,13 @@ From foot contacts and foot heights over time (a rollout's or a dataset's):
   the fraction of a foot's swings that are such mini steps;
 - periodicity: the normalized autocorrelation of each foot's height trace at its first peak
   between ``MIN_PERIOD`` and ``MAX_PERIOD`` s — 1 for a gait that repeats exactly, near 0 for none —
-  and that lag, the gait period.
+  and that lag, the gait period;
+- steps per stride: touchdowns per second × the gait period — 1 for a foot that steps once per
+  stride; a foot that puts down twice in a stride (a double step with clearance) raises it.
 
-``gait_score(R, metrics) = R · periodicity · (1 − double-step fraction)``: the thesis's return,
-discounted for a gait that is not periodic or bounces (a best-agent choice can use it).
+``gait_score(R, metrics) = R · periodicity · (1 − double-step fraction) / max(1, steps per stride)``:
+the thesis's return, discounted for a gait that is not periodic, bounces or steps twice per stride
+(a best-agent choice can use it).
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from mushroom_loco.evaluation.walking import MIN_AIR_TIME, touchdowns_per_second
 MINI_STEP_FRACTION = 0.35  # of the foot's median swing peak: below it a swing is a bounce
 MIN_CLEARANCE = 0.01  # m: a swing that lifts the foot less than this is a bounce whatever the median
 MIN_PERIOD, MAX_PERIOD = 0.2, 2.0  # s: the gait periods looked for (cadences of 0.5-5 strides/s)
+HARMONIC_SLACK = 0.1  # a peak this close to the highest counts as the period's (see ``periodicity``)
 
 
 def swings(contacts: np.ndarray, dt: float, min_air_time: float = MIN_AIR_TIME) -> list[tuple[int, int]]:
@@ -94,8 +98,11 @@ def periodicity(heights: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]
         ]
         if not peaks:
             continue
-        best = max(peaks, key=lambda i: r[i])
-        strength[foot], period[foot] = float(np.clip(r[best], -1.0, 1.0)), float(lags[best] * dt)
+        # the period, not a multiple of it: the first peak nearly as high as the highest (a periodic
+        # trace has peaks of about equal height at T, 2T, ...; noise may make a later one higher)
+        top_value = max(r[i] for i in peaks)
+        first = next(i for i in peaks if r[i] >= top_value - HARMONIC_SLACK)
+        strength[foot], period[foot] = float(np.clip(r[first], -1.0, 1.0)), float(lags[first] * dt)
     return strength, period
 
 
@@ -111,12 +118,15 @@ def gait_metrics(contacts: np.ndarray, heights: np.ndarray, dt: float) -> dict[s
         "double_step_fraction": _mean(doubles, empty=0.0),
         "periodicity": _mean(strength, empty=0.0),
         "gait_period_s": _mean(period),
+        "steps_per_stride": _mean(rates * period),
     }
 
 
 def gait_score(r_value: float, metrics: dict[str, float]) -> float:
-    """R discounted for a gait that does not repeat or bounces (see the module docstring)."""
-    return float(r_value * max(metrics["periodicity"], 0.0) * (1.0 - metrics["double_step_fraction"]))
+    """R discounted for a gait that does not repeat, bounces or steps twice a stride (module docstring)."""
+    steps = metrics.get("steps_per_stride", 1.0)
+    extra = max(1.0, steps) if np.isfinite(steps) else 1.0
+    return float(r_value * max(metrics["periodicity"], 0.0) * (1.0 - metrics["double_step_fraction"]) / extra)
 
 
 def mean_gait_metrics(parts: list[dict[str, float]]) -> dict[str, float]:

@@ -16,7 +16,8 @@ import numpy as np
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
 
 MIN_AIR_TIME = 0.03  # s a foot must have been off the ground for its next contact to be a touchdown
-GAIT_KEYS = ("duty_factor", "double_step_fraction", "periodicity", "gait_period_s")  # gait.gait_metrics
+# gait.gait_metrics
+GAIT_KEYS = ("duty_factor", "double_step_fraction", "periodicity", "gait_period_s", "steps_per_stride")
 
 
 def touchdowns_per_second(contacts: np.ndarray, dt: float, min_air_time: float = MIN_AIR_TIME) -> np.ndarray:
