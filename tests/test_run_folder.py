@@ -6,6 +6,7 @@ import errno
 import json
 import shutil
 
+import numpy as np
 import pytest
 import torch
 from killing import metric_cells as cells
@@ -284,3 +285,19 @@ def test_rollouts_and_counts_that_cannot_fit_are_refused_with_the_numbers(tmp_pa
     assert cli(["train", "apex", "--n_epocs", "1", "--results_dir", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "did you mean 'n_epochs'" in err and "Traceback" not in err
+
+
+def test_rows_of_a_version_with_fewer_columns_are_kept_when_new_columns_arrive(tmp_path):
+    """A run resumed by a version that logs more metrics (the gait's numbers) keeps its earlier rows:
+    their new cells are empty on disk and NaN when read."""
+    from mushroom_loco.experiments.common.runner import read_metrics, write_metrics
+
+    rows = [
+        {"epoch": 1, "env_steps": 10, "R": 5.0},
+        {"epoch": 2, "env_steps": 20, "R": 6.0, "periodicity": 0.9},
+    ]
+    write_metrics(tmp_path, rows)
+    back = read_metrics(tmp_path)
+    assert [r["epoch"] for r in back] == [1, 2] and back[1]["periodicity"] == 0.9
+    assert np.isnan(back[0]["periodicity"])
+    assert (tmp_path / "metrics.csv").read_text().splitlines()[1] == "1,10,5.0,"

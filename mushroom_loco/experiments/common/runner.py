@@ -308,7 +308,10 @@ def read_metrics(run_dir: str | Path) -> list[dict]:
 
 
 def _number(column: str, text: str) -> int | float:
-    """A cell as written: integers stay integers (counts), the rest are floats."""
+    """A cell as written: integers stay integers (counts), the rest are floats; an empty cell (a
+    column that epochs before an upgrade did not log) is NaN."""
+    if text == "":
+        return float("nan")
     if column in INTEGER_COLUMNS:
         return int(float(text))
     try:
@@ -323,8 +326,11 @@ def read_last_metrics(run_dir: str | Path) -> dict:
 
 
 def write_metrics(run_dir: Path, rows: list[dict]) -> None:
+    """All rows, every column any of them has (in order of first appearance): a run resumed by a
+    version that logs more columns keeps its earlier rows, their new cells empty."""
+    columns = list(dict.fromkeys(key for row in rows for key in row))
     with atomic_path(Path(run_dir) / "metrics.csv") as tmp, tmp.open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer = csv.DictWriter(f, fieldnames=columns, restval="")
         writer.writeheader()
         writer.writerows(rows)
 
