@@ -30,14 +30,18 @@ from mushroom_loco.algorithms import (
 )
 from mushroom_loco.algorithms.adversarial import preset_with_changes
 from mushroom_loco.algorithms.policy_optimizers import PolicyOptimizerConfig
-from mushroom_loco.algorithms.vector_core import VectorCore, check_step_counts
+from mushroom_loco.algorithms.vector_core import VectorCore
 from mushroom_loco.environments import LocoEnv
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.experiments.common.demonstrations import demonstrations_for
 from mushroom_loco.experiments.common.options import HyperParameters
-from mushroom_loco.experiments.common.runner import check_counts, read_last_metrics, read_metrics
+from mushroom_loco.experiments.common.runner import read_last_metrics, read_metrics
 from mushroom_loco.experiments.common.study import physics_options, run_study
-from mushroom_loco.experiments.common.trainers import ImitationTrainer
+from mushroom_loco.experiments.common.trainers import (
+    ImitationTrainer,
+    check_imitation_counts,
+    imitation_log_line,
+)
 from mushroom_loco.registry import Registry
 from mushroom_loco.utils.memory import check_fits
 
@@ -169,18 +173,16 @@ def experiment(
     policy_config, disc_config = (HYPER_PARAMETERS.config(prefix, hyper) for prefix in ("policy_", "disc_"))
     algo = ALGORITHMS.get(algorithm)
     disc_config = preset_with_changes(algo.preset, disc_config)
-    check_counts(
-        n_epochs=n_epochs,
-        n_steps_per_epoch=n_steps_per_epoch,
-        n_steps_per_fit=n_steps_per_fit,
-        n_eval_episodes=n_eval_episodes,
-        n_envs=n_envs,
-        checkpoint_every=checkpoint_every,
-        expert_samples=expert_samples,
-        expert_noise_seeds=expert_noise_seeds,
+    check_imitation_counts(
+        n_epochs,
+        n_steps_per_epoch,
+        n_steps_per_fit,
+        n_eval_episodes,
+        n_envs,
+        checkpoint_every,
+        expert_samples,
+        expert_noise_seeds,
     )
-    # every epoch's steps in whole fits of whole batch steps (mushroom-rl's Core would drop a remainder)
-    check_step_counts(n_steps_per_epoch, n_steps_per_fit, n_envs, steps_name="n_steps_per_epoch")
     record = {**hyper, "labels": labels, "discriminator": disc_config.to_dict()}
     build = partial(
         build_trainer,
@@ -196,7 +198,7 @@ def experiment(
         seed=seed,
         physics=physics,
     )
-    return run_study(arguments, record, BEST_METRICS, build, log=_log)
+    return run_study(arguments, record, BEST_METRICS, build, log=imitation_log_line)
 
 
 def build_trainer(
@@ -240,13 +242,6 @@ def build_trainer(
     agent = algo(env.info, demos, policy_config, disc_config, obs_mask=obs_mask, seed=seed)
     core = VectorCore(agent, env) if batched else Core(agent, env)
     return ImitationTrainer(agent, env, core, *steps)
-
-
-def _log(row: dict) -> str:
-    return (
-        f"R {row['R_deterministic']:.1f} (stoch {row['R_stochastic']:.1f}), "
-        f"length {row['length_deterministic']:.0f}, {row['env_steps']} steps, {row['wall_time']:.0f} s"
-    )
 
 
 def _make_env(env_name: str, dataset, n_envs: int, batched: bool, seed: int, options: dict):

@@ -10,7 +10,6 @@ resume exactly, ``agent_best.pt`` by ``best_metric``); agent files are SAC's wei
 (``SAC.load``). ``n_envs`` > 1 collects from N batched worlds (``VectorCore``).
 """
 
-
 import inspect
 from functools import partial
 from pathlib import Path
@@ -20,14 +19,17 @@ from mushroom_rl.core import Core
 from mushroom_loco.algorithms.dac import DAC_DISCRIMINATOR, DACfO
 from mushroom_loco.algorithms.demonstrations import Demonstrations
 from mushroom_loco.algorithms.sac import SACConfig
-from mushroom_loco.algorithms.vector_core import VectorCore, check_step_counts
+from mushroom_loco.algorithms.vector_core import VectorCore
 from mushroom_loco.environments import LocoEnv
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.experiments.common.demonstrations import demonstrations_for
 from mushroom_loco.experiments.common.options import HyperParameters
-from mushroom_loco.experiments.common.runner import check_counts
 from mushroom_loco.experiments.common.study import physics_options, run_study
-from mushroom_loco.experiments.common.trainers import ImitationTrainer
+from mushroom_loco.experiments.common.trainers import (
+    ImitationTrainer,
+    check_imitation_counts,
+    imitation_log_line,
+)
 from mushroom_loco.experiments.imitation import BEST_METRICS
 
 __all__ = ["HYPER_PARAMETERS", "OffPolicyTrainer", "experiment"]
@@ -92,19 +94,16 @@ def experiment(
     physics = physics_options(arguments)
     hyper, labels = HYPER_PARAMETERS.split(options, known=inspect.signature(experiment).parameters)
     sac_config, disc_config = (HYPER_PARAMETERS.config(prefix, hyper) for prefix in ("sac_", "disc_"))
-    check_counts(
-        n_epochs=n_epochs,
-        n_steps_per_epoch=n_steps_per_epoch,
-        n_steps_per_fit=n_steps_per_fit,
-        n_eval_episodes=n_eval_episodes,
-        n_envs=n_envs,
-        checkpoint_every=checkpoint_every,
-        expert_samples=expert_samples,
-        expert_noise_seeds=expert_noise_seeds,
+    check_imitation_counts(
+        n_epochs,
+        n_steps_per_epoch,
+        n_steps_per_fit,
+        n_eval_episodes,
+        n_envs,
+        checkpoint_every,
+        expert_samples,
+        expert_noise_seeds,
     )
-    check_step_counts(n_steps_per_epoch, n_steps_per_fit, n_envs, steps_name="n_steps_per_epoch")
-    if best_metric not in BEST_METRICS:
-        raise ValueError(f"best_metric must be one of {sorted(BEST_METRICS)}, got {best_metric!r}")
     record = {**hyper, "labels": labels}
     build = partial(
         _build_trainer,
@@ -117,7 +116,7 @@ def experiment(
         seed=seed,
         physics=physics,
     )
-    return run_study(arguments, record, BEST_METRICS, build, log=_log)
+    return run_study(arguments, record, BEST_METRICS, build, log=imitation_log_line)
 
 
 def _build_trainer(
@@ -143,13 +142,6 @@ def _build_trainer(
     agent = DACfO(env.info, demos, sac_config, disc_config, seed=seed)
     core = VectorCore(agent, env) if n_envs > 1 else Core(agent, env)
     return OffPolicyTrainer(agent, env, core, *steps)
-
-
-def _log(row: dict) -> str:
-    return (
-        f"R {row['R_deterministic']:.1f} (stoch {row['R_stochastic']:.1f}), "
-        f"length {row['length_deterministic']:.0f}, {row['env_steps']} steps, {row['wall_time']:.0f} s"
-    )
 
 
 HYPER_PARAMETERS.expose(experiment)

@@ -46,6 +46,42 @@ def discriminator_stats(fit_logs: list[dict]) -> dict[str, float]:
     return stats
 
 
+def check_imitation_counts(
+    n_epochs: int,
+    n_steps_per_epoch: int,
+    n_steps_per_fit: int,
+    n_eval_episodes: int,
+    n_envs: int,
+    checkpoint_every: int,
+    expert_samples: int,
+    expert_noise_seeds: int,
+) -> None:
+    """The counts of an ``ImitationTrainer`` experiment, before any work: all >= 1 and in range, and
+    every epoch's steps in whole fits of whole batch steps (mushroom-rl's Core would drop a remainder)."""
+    from mushroom_loco.algorithms.vector_core import check_step_counts
+    from mushroom_loco.experiments.common.runner import check_counts
+
+    check_counts(
+        n_epochs=n_epochs,
+        n_steps_per_epoch=n_steps_per_epoch,
+        n_steps_per_fit=n_steps_per_fit,
+        n_eval_episodes=n_eval_episodes,
+        n_envs=n_envs,
+        checkpoint_every=checkpoint_every,
+        expert_samples=expert_samples,
+        expert_noise_seeds=expert_noise_seeds,
+    )
+    check_step_counts(n_steps_per_epoch, n_steps_per_fit, n_envs, steps_name="n_steps_per_epoch")
+
+
+def imitation_log_line(row: dict) -> str:
+    """The console line of an ``ImitationTrainer`` epoch."""
+    return (
+        f"R {row['R_deterministic']:.1f} (stoch {row['R_stochastic']:.1f}), "
+        f"length {row['length_deterministic']:.0f}, {row['env_steps']} steps, {row['wall_time']:.0f} s"
+    )
+
+
 class ImitationTrainer:
     """mushroom-rl's ``Core`` (one world) or our ``VectorCore`` learns for an epoch, then both
     policies (stochastic and deterministic) are evaluated with the thesis's metrics; the
