@@ -96,3 +96,17 @@ def test_cards_ask_every_start_and_direction_and_name_what_fails():
         card = json.loads((POLICY_DIR / f"{name}.json").read_text())
         assert {"walking", "rest"} <= set(card["metrics_by_start"]), name
         assert isinstance(card["limitations"], list) and "metrics_by_start_command" in card
+
+
+def test_the_zoo_command_evaluates_from_a_start_a_direction_and_env_options(capsys):
+    from mushroom_loco.cli.main import main as cli
+
+    argv = ["zoo", "a1_8dir", "--evaluate", "--envs", "1", "--steps", "20", "--seed", "3"]
+    assert cli([*argv, "--start", "rest", "--direction", "90", "--env-option", "friction=0.5"]) == 0
+    printed = capsys.readouterr().out
+    measured = json.loads(printed[printed.rindex("{", 0, printed.rindex('"R"')) :])
+    assert measured["episode_length"] > 0 and "R_gait" in measured
+    assert cli(["zoo", "go2_trot", "--evaluate", "--direction", "90"]) == 2
+    assert "--direction asks an A1 direction task" in capsys.readouterr().err
+    assert cli([*argv, "--env-option", "frction=0.5"]) == 2
+    assert "--env-option: unknown env options ['frction']" in capsys.readouterr().err
