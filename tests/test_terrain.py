@@ -144,6 +144,9 @@ def test_the_terrain_evaluator_reports_each_tile_a_standing_policy_never_crosses
     assert set(metrics) == {"stairs_up@2", "rough@0"}
     for tile in metrics.values():
         assert tile["success_rate"] == 0.0 and tile["distance"] < 0.5 and tile["worlds"] == 2
+        # the gait's numbers per tile: a robot that stands hardly steps (it settles on its tile)
+        assert tile["touchdowns_per_s"] < 1.0 and 0.0 <= tile["double_step_fraction"] <= 1.0
+        assert isinstance(tile["pairing"], str)
     curriculum = curriculum_of(env)
     assert list(curriculum.levels) == [2, 0, 2, 0]
     with pytest.raises(ValueError, match="no tile"):

@@ -2,7 +2,10 @@
 (type, level) asked for), the deterministic policy walking at its commands, and per tile type and
 level the success rate (walked out of the tile's platform and across ``n_features`` stair steps or
 equivalent distance of the tile, without falling), the distance walked, the fall rate and the
-episode length. The curriculum is switched off: a world stays on the tile it is put on.
+episode length, and whether the gait survives the ground: touchdowns per second, periodicity and
+double steps (``gait.gait_metrics``, foot heights above the ground under each foot) and the feet's
+pairing (``plotting.gait_pattern.contact_statistics``, of the tile's first world). The curriculum is
+switched off: a world stays on the tile it is put on.
 """
 
 from __future__ import annotations
@@ -12,6 +15,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mushroom_loco.environments.mdp.terrain_curriculum import TerrainCurriculum
+from mushroom_loco.evaluation.gait import gait_metrics, mean_gait_metrics
+
+TILE_GAIT_KEYS = ("touchdowns_per_s", "periodicity", "double_step_fraction", "steps_per_stride")
 
 if TYPE_CHECKING:
     from mushroom_loco.environments.core.batched import BatchedLocoEnv
@@ -51,6 +57,8 @@ class TerrainEvaluator:
         self.success_distance = config.platform / 2 + n_features * config.step_width
 
     def __call__(self, agent) -> dict[str, dict[str, float]]:
+        from mushroom_loco.plotting.gait_pattern import contact_statistics
+
         env, core, curriculum = self.env, self.env.core, self.curriculum
         n = env.n_worlds
         assigned = [self.tiles[i % len(self.tiles)] for i in range(n)]
@@ -67,8 +75,15 @@ class TerrainEvaluator:
         fell = np.zeros(n, dtype=bool)
         length = np.zeros(n, dtype=int)
         farthest = np.zeros(n)
-        for _ in range(self.n_steps):
+        feet = core.robot.feet
+        contacts = np.zeros((self.n_steps, n, len(feet)), dtype=bool)
+        clearance = np.zeros((self.n_steps, n, len(feet)))
+        for t in range(self.n_steps):
             obs, _, absorbing, info = env.step(np.asarray(agent.draw_action(obs)).reshape(n, -1), mask=alive)
+            view = core.view()
+            positions = view.site_positions(feet)
+            contacts[t] = view.foot_contacts
+            clearance[t] = positions[..., 2] - core.terrain.height_at(positions[..., :2])
             length += alive
             farthest = np.where(
                 alive, np.maximum(farthest, np.linalg.norm(core.qpos[:, :2] - start, axis=1)), farthest
@@ -79,14 +94,30 @@ class TerrainEvaluator:
                 break
         agent.deterministic = was_deterministic
         success = (farthest >= self.success_distance) & ~fell
+        gaits = [
+            gait_metrics(contacts[: length[i], i], clearance[: length[i], i], core.dt)
+            if length[i] >= 2
+            else None
+            for i in range(n)
+        ]
         metrics = {}
         for tile in dict.fromkeys(assigned):
             worlds = np.array([a == tile for a in assigned])
+            tile_gaits = [gaits[i] for i in np.flatnonzero(worlds) if gaits[i] is not None]
+            gait = mean_gait_metrics(tile_gaits) if tile_gaits else {}
+            first = int(np.flatnonzero(worlds)[0])
+            pairing = (
+                contact_statistics(contacts[: length[first], first], feet).pairing
+                if length[first] >= 2
+                else "none"
+            )
             metrics[f"{tile[0]}@{tile[1]}"] = {
                 "success_rate": float(success[worlds].mean()),
                 "distance": float(farthest[worlds].mean()),
                 "fall_rate": float(fell[worlds].mean()),
                 "episode_length": float(length[worlds].mean()),
                 "worlds": int(worlds.sum()),
+                **{key: gait[key] for key in TILE_GAIT_KEYS if key in gait},
+                "pairing": pairing,
             }
         return metrics
