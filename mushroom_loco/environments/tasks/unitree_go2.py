@@ -192,7 +192,14 @@ class UnitreeGo2(LocoEnv):
         reward_frame (str, "next"): the frame imitation rewards compare with (``ReferenceMotion``):
             "next" (the one the step advanced to) or "prior" (the authors': the prior's frame);
         commands (VelocityCommand, None): ranges of the ``velocity`` task (default vx ∈ [0.2, 2],
-            ωz ∈ [−1.5, 1.5], resampled every 5 s); reference tasks take the clip's command;
+            ωz ∈ [−1.5, 1.5], resampled every 5 s); reference tasks take the clip's command unless
+            ``sampled_commands``;
+        sampled_commands (bool, False): reference tasks too draw their commands from ``commands``
+            (default vx ∈ [0.2, 2], ωz ∈ [−1.5, 1.5]) instead of the clip's: the style from the clip,
+            the velocity from the command (APEX's Figure 14 sweeps a multi-gait policy over them);
+        command_interval (float | None, 5.0): seconds between command draws of ``sampled_commands``
+            and the ``velocity`` task; None: one command per episode (drawn at reset, or set by
+            ``LocoWorlds.set_goal``: an evaluation's fixed commands);
         gait_switch_interval (float, None): ``gaits`` task only: seconds between gait switches
             within an episode (to learn transitions); None: a world's gait is drawn at reset only;
         pd_law (str, "python"): how the PD + prior law runs at each substep: in Python from each
@@ -233,6 +240,8 @@ class UnitreeGo2(LocoEnv):
         prior_damping: bool = True,
         reward_frame: str = "next",
         commands: VelocityCommand | None = None,
+        sampled_commands: bool = False,
+        command_interval: float | None = 5.0,
         pd_law: str = "python",
         gait_switch_interval: float | None = None,
         discriminator_features: bool = False,
@@ -262,15 +271,23 @@ class UnitreeGo2(LocoEnv):
                 switch_interval=gait_switch_interval,
                 observed_phase="midpoint",
                 reward_frame=reward_frame,
+                commands_from_clip=not sampled_commands,
             )
             hooks.append(reference)
         elif go2_task.clip is not None:
             reference = ReferenceMotion(
-                reference_clip(go2_task.clip), rsi=reference_state_init, reward_frame=reward_frame
+                reference_clip(go2_task.clip),
+                rsi=reference_state_init,
+                reward_frame=reward_frame,
+                commands_from_clip=not sampled_commands,
             )
             hooks.append(reference)
-        else:
-            hooks.append(CommandResampler(interval=5.0))
+        elif sampled_commands:
+            raise ValueError(
+                f"sampled_commands is for reference tasks; the {task!r} task samples them anyway"
+            )
+        if (reference is None or sampled_commands) and command_interval is not None:
+            hooks.append(CommandResampler(interval=command_interval))
         tracker = cls._tracker(task, reference, tracking, reward_weights)
         if tracker is not None:
             hooks.append(tracker)  # after the reference: it reads the advanced frame
