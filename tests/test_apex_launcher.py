@@ -48,8 +48,9 @@ def load_launcher():
         ("table2_v1", 12, ["--mdp v1", "gait___trot/method___motion_imitation"]),
         ("schedules", 3, ["gait___trot/prior_kind___discrete/method___apex", "--prior_kind cosine"]),
         ("multi_gait", 2, ["--env_name UnitreeGo2.gaits", "gait___gaits/method___motion_imitation"]),
+        ("multi_gait_commands", 2, ["--env_name UnitreeGo2.gaits", "--sampled_commands True"]),
         ("adversarial", 10, ["gait___pace/method___amp_bce", "--method add", "--method deepmimic"]),
-        ("all", 39, ["grid___schedules/", "grid___table2/", "grid___table2_v1/", "grid___adversarial/"]),
+        ("all", 41, ["grid___schedules/", "grid___table2/", "grid___table2_v1/", "grid___adversarial/"]),
     ],
 )
 def test_test_mode_writes_a_slurm_script_per_run_and_submits_nothing(

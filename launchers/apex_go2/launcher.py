@@ -13,7 +13,8 @@ reading (``mdp="v1"``: what docs/results/apex_go2's first tables ran); ``adversa
 pace × APEX, AMP (least squares), AMP
 (MimicKit's BCE), ADD and the DeepMimic tracking baseline (same clips, DR and task/regularization
 rewards: the paper's fair AMP); ``schedules`` the action prior's decay (exponential, cosine,
-discrete; APEX, trot); ``multi_gait`` the task ``UnitreeGo2.gaits`` × APEX and motion imitation.
+discrete; APEX, trot); ``multi_gait`` the task ``UnitreeGo2.gaits`` × APEX and motion imitation;
+``multi_gait_commands`` the same with sampled velocity commands (Figure 14's sweep).
 
 Schedule: the default is our CPU budget, not the paper's 1 k iterations × 4096 worlds: 60 epochs ×
 25 PPO iterations × 64 worlds × 64 steps (6.1 M samples, 25-45 min per run on one core; every
@@ -82,6 +83,20 @@ GRIDS.register(
 GRIDS.register(
     "multi_gait",
     [dict(gait__="gaits", method__=m, env_name="UnitreeGo2.gaits") for m in ("apex", "motion_imitation")],
+)
+# Figure 14's policy: the four gaits with commands from the velocity ranges, not the clips' speeds
+GRIDS.register(
+    "multi_gait_commands",
+    [
+        dict(
+            gait__="gaits",
+            method__=m,
+            env_name="UnitreeGo2.gaits",
+            sampled_commands=True,
+            best_metric="vel_x_rms",
+        )
+        for m in ("apex", "motion_imitation")
+    ],
 )
 
 # one core per run: physics and torch run single-threaded (the experiment's defaults)

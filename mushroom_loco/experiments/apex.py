@@ -115,6 +115,8 @@ def evaluation_env_options(config: dict) -> dict:
     if "eval_pushes" in config:
         options["pushes"] = bool(config["eval_pushes"])
     options.update(terrain_evaluation(config.get("terrain", "")))
+    if config.get("sampled_commands"):
+        options["sampled_commands"] = True
     if "method" in config:
         method = METHODS.get(config["method"])
         options.update(method_env_options(method))
@@ -145,6 +147,7 @@ def experiment(
     eval_pushes: bool = False,
     pd_law: str = "python",
     terrain: str = "",
+    sampled_commands: bool = False,
     init_policy: str = "",
     physics_threads: int = 1,
     backend: str = "mujoco",
@@ -180,6 +183,9 @@ def experiment(
         terrain: empty (flat ground) or a terrain preset (rough | slopes | stairs | mixed,
             ``TERRAIN_PRESETS``): training with the curriculum, evaluation on the same grid with the
             tiles fixed (every world from level 0);
+        sampled_commands: commands drawn from the velocity ranges (vx 0.2-2 m/s, yaw ±1.5 rad/s,
+            every 5 s) instead of the clip's, in training and evaluation (the multi-gait policy of
+            Figure 14, swept by ``evaluation.multi_gait.velocity_sweep``);
         init_policy: empty, or an agent file (e.g. a flat-ground run's agent_best.pt) whose policy
             the run starts from (critics fresh; the policy observation must be the same size);
         physics_threads: threads stepping each batched env's physics;
@@ -202,6 +208,8 @@ def experiment(
         arguments.pop("mdp")
     if not terrain:  # flat ground: not recorded either
         arguments.pop("terrain")
+    if not sampled_commands:  # the clip's commands: not recorded either
+        arguments.pop("sampled_commands")
     if not init_policy:
         arguments.pop("init_policy")
     elif not Path(init_policy).is_file():
@@ -231,6 +239,7 @@ def experiment(
         pd_law=pd_law,
         **reading,
         **method_env_options(chosen),
+        **({"sampled_commands": True} if sampled_commands else {}),
     )
     skipped = min(AUTHORS_SKIPPED_EVAL_STEPS, n_eval_steps // 2) if authors_evaluation else 0
 
