@@ -143,3 +143,33 @@ def test_the_off_policy_experiment_writes_a_run_whose_agent_loads(tmp_path):
     assert action.shape == (12,) and np.all(np.abs(action) <= 1.0)
     with pytest.raises(TypeError, match="did you mean 'sac_warmup'"):
         experiment(sac_warmpu=10, results_dir=str(tmp_path / "typo"))
+
+
+def test_an_off_policy_run_extended_after_a_checkpoint_equals_the_longer_run(tmp_path):
+    """The replay buffer, the discriminator, SAC's optimizers and generators resume exactly."""
+    import csv
+
+    from mushroom_loco.experiments.off_policy_imitation import experiment
+
+    common = dict(
+        n_steps_per_epoch=200,
+        n_steps_per_fit=50,
+        n_eval_episodes=1,
+        expert_samples=300,
+        expert_noise_seeds=1,
+        checkpoint_every=1,
+        sac_warmup=100,
+        sac_batch_size=32,
+        sac_replay_size=5_000,
+        seed=0,
+    )
+    experiment(n_epochs=3, results_dir=str(tmp_path / "whole"), **common)
+    experiment(n_epochs=2, results_dir=str(tmp_path / "extended"), **common)
+    (tmp_path / "extended" / "0" / "done").unlink()
+    experiment(n_epochs=3, results_dir=str(tmp_path / "extended"), **common)
+
+    def cells(name):
+        with (tmp_path / name / "0" / "metrics.csv").open() as f:
+            return [{k: v for k, v in row.items() if k != "wall_time"} for row in csv.DictReader(f)]
+
+    assert len(cells("whole")) == 3 and cells("extended") == cells("whole")
