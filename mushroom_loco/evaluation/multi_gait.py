@@ -55,8 +55,8 @@ def _rollout(agent, env: BatchedLocoEnv, n_steps: int, on_reset=None):
 def held_gait_footfalls(agent, env: BatchedLocoEnv, n_steps: int = 300) -> dict[str, dict]:
     """Per gait, its phase held at the interval's midpoint (the authors' selection): the feet's
     pairing, in-phase pairs, duty factors and touchdowns per second (world 0 of ``env``; Figure 4)."""
+    from mushroom_loco.evaluation.footfalls import contact_statistics
     from mushroom_loco.evaluation.walking import touchdowns_per_second
-    from mushroom_loco.plotting.gait_pattern import contact_statistics
 
     reference = _reference(env)
     feet = env.core.robot.feet

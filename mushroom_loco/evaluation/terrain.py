@@ -4,7 +4,7 @@ level the success rate (walked out of the tile's platform and across ``n_feature
 equivalent distance of the tile, without falling), the distance walked, the fall rate and the
 episode length, and whether the gait survives the ground: touchdowns per second, periodicity and
 double steps (``gait.gait_metrics``, foot heights above the ground under each foot) and the feet's
-pairing (``plotting.gait_pattern.contact_statistics``, of the tile's first world). The curriculum is
+pairing (``footfalls.contact_statistics``, of the tile's first world). The curriculum is
 switched off: a world stays on the tile it is put on.
 """
 
@@ -57,7 +57,7 @@ class TerrainEvaluator:
         self.success_distance = config.platform / 2 + n_features * config.step_width
 
     def __call__(self, agent) -> dict[str, dict[str, float]]:
-        from mushroom_loco.plotting.gait_pattern import contact_statistics
+        from mushroom_loco.evaluation.footfalls import contact_statistics
 
         env, core, curriculum = self.env, self.env.core, self.curriculum
         n = env.n_worlds

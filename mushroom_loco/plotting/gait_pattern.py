@@ -14,10 +14,8 @@ front and the rear pair); ``reference_contacts`` gives the same contacts for a r
 from __future__ import annotations
 
 import argparse
-import itertools
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
@@ -26,14 +24,17 @@ import numpy as np
 from mushroom_loco.datasets import TrajectoryDataset
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.environments.motion.multi_gait import MultiGaitReference
+from mushroom_loco.evaluation.footfalls import (  # noqa: F401 (re-exported: their old home)
+    PAIR_KINDS,
+    GaitStatistics,
+    _leg,
+    contact_statistics,
+)
 from mushroom_loco.kinematics.layout import StateLayout
 from mushroom_loco.kinematics.view import StateView
 from mushroom_loco.robots import get_robot
 from mushroom_loco.utils.command_line import output_file
 from mushroom_loco.utils.files import atomic_path
-
-# pairs of legs by how they are placed (the leg prefix of a foot name: F/R front or rear, R/L side)
-PAIR_KINDS = ("diagonal", "lateral", "front-rear")
 
 
 def multi_gait_reference(env: BatchedLocoEnv) -> MultiGaitReference:
@@ -133,45 +134,6 @@ def plot_gait_pattern(
     return Path(path)
 
 
-@dataclass(frozen=True)
-class GaitStatistics:
-    """``duty``: fraction of steps each foot is in contact; ``correlation``: Pearson correlation of
-    two feet's contact signals (+1 together, −1 alternating, NaN if a foot never changes);
-    ``in_phase``: the pairs correlated above the threshold; ``pairing``: "diagonal" (trot),
-    "lateral" (pace), "front-rear" (bound), "all" (pronk), "none" or "mixed"."""
-
-    duty: dict[str, float]
-    correlation: dict[tuple[str, str], float]
-    in_phase: tuple[tuple[str, str], ...]
-    pairing: str
-
-
-def contact_statistics(
-    contacts: np.ndarray, foot_names: Sequence[str], in_phase_threshold: float = 0.3
-) -> GaitStatistics:
-    """Duty factors and pairings of (T, n_feet) boolean contacts. Feet are named by their leg
-    prefix (``FR_foot`` → FR: front right); the pairing label needs four such feet."""
-    contacts = np.asarray(contacts, dtype=bool)
-    legs = [_leg(name) for name in foot_names]
-    if contacts.ndim != 2 or contacts.shape[1] != len(legs) or len(contacts) == 0:
-        raise ValueError(
-            f"expected (T > 0, {len(legs)}) contacts for feet {legs}, got shape {contacts.shape}"
-        )
-    signals = contacts.astype(float)
-    correlation = {}
-    for i, j in itertools.combinations(range(len(legs)), 2):
-        a, b = signals[:, i] - signals[:, i].mean(), signals[:, j] - signals[:, j].mean()
-        norm = np.sqrt((a @ a) * (b @ b))
-        correlation[(legs[i], legs[j])] = float(a @ b / norm) if norm > 0 else float("nan")
-    in_phase = tuple(pair for pair, c in correlation.items() if c > in_phase_threshold)
-    return GaitStatistics(
-        duty={leg: float(d) for leg, d in zip(legs, signals.mean(axis=0))},
-        correlation=correlation,
-        in_phase=in_phase,
-        pairing=_pairing(legs, set(in_phase)),
-    )
-
-
 def reference_contacts(clip: TrajectoryDataset, margin: float = 0.01) -> np.ndarray:
     """(T, n_feet) contacts of a reference clip: its ``contacts`` field if it has one, else a foot
     whose site (forward kinematics of qpos) is below foot radius + ``margin`` (m). FK rather than
@@ -184,32 +146,6 @@ def reference_contacts(clip: TrajectoryDataset, margin: float = 0.01) -> np.ndar
     view = StateView(StateLayout.from_model(model, robot), robot, model, clip.qpos, clip.qvel)
     radius = robot.legs.foot_radius if robot.legs is not None else 0.0
     return view.site_positions(robot.feet)[..., 2] < radius + margin
-
-
-def _leg(foot_name: str) -> str:
-    return foot_name.split("_")[0]
-
-
-def _pair_kind(a: str, b: str) -> str | None:
-    if len(a) != 2 or len(b) != 2 or not {a[0], b[0]} <= {"F", "R"} or not {a[1], b[1]} <= {"L", "R"}:
-        return None
-    if a[0] != b[0] and a[1] != b[1]:
-        return "diagonal"
-    return "lateral" if a[1] == b[1] else "front-rear"
-
-
-def _pairing(legs: list[str], in_phase: set[tuple[str, str]]) -> str:
-    pairs = list(itertools.combinations(legs, 2))
-    if not in_phase:
-        return "none"
-    if len(in_phase) == len(pairs):
-        return "all"
-    kinds = {pair: _pair_kind(*pair) for pair in pairs}
-    if len(legs) == 4 and None not in kinds.values():
-        for kind in PAIR_KINDS:
-            if in_phase == {pair for pair, k in kinds.items() if k == kind}:
-                return kind
-    return "mixed"
 
 
 def main(argv: list[str] | None = None) -> int:
