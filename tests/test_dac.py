@@ -15,6 +15,18 @@ from mushroom_loco.algorithms.dac import DACfO
 from mushroom_loco.algorithms.demonstrations import DemonstrationError, Demonstrations
 from mushroom_loco.algorithms.sac import SAC, SACConfig
 
+# a tiny off-policy thesis run: 200 steps an epoch, SAC warm after 100
+TINY_RUN = dict(
+    n_steps_per_epoch=200,
+    n_steps_per_fit=50,
+    n_eval_episodes=1,
+    expert_samples=300,
+    expert_noise_seeds=1,
+    checkpoint_every=1,
+    sac_warmup=100,
+    sac_batch_size=32,
+    sac_replay_size=5_000,
+)
 SMALL = SACConfig(
     actor_hidden=(64, 64), critic_hidden=(64, 64), warmup=1000, batch_size=128, replay_size=100_000
 )
@@ -122,19 +134,7 @@ def test_the_off_policy_experiment_writes_a_run_whose_agent_loads(tmp_path):
     from mushroom_loco.environments import LocoEnv
     from mushroom_loco.experiments.off_policy_imitation import experiment
 
-    row = experiment(
-        n_epochs=2,
-        n_steps_per_epoch=200,
-        n_steps_per_fit=50,
-        n_eval_episodes=1,
-        expert_samples=300,
-        expert_noise_seeds=1,
-        checkpoint_every=1,
-        sac_warmup=100,
-        sac_batch_size=32,
-        sac_replay_size=5_000,
-        results_dir=str(tmp_path),
-    )
+    row = experiment(n_epochs=2, results_dir=str(tmp_path), **TINY_RUN)
     assert {"R_deterministic", "R_gait_stochastic", "disc_acc_expert", "imitation_reward"} <= set(row)
     agent = SAC.load(tmp_path / "0" / "agent_best.pt")
     agent.deterministic = True
@@ -151,18 +151,7 @@ def test_an_off_policy_run_extended_after_a_checkpoint_equals_the_longer_run(tmp
 
     from mushroom_loco.experiments.off_policy_imitation import experiment
 
-    common = dict(
-        n_steps_per_epoch=200,
-        n_steps_per_fit=50,
-        n_eval_episodes=1,
-        expert_samples=300,
-        expert_noise_seeds=1,
-        checkpoint_every=1,
-        sac_warmup=100,
-        sac_batch_size=32,
-        sac_replay_size=5_000,
-        seed=0,
-    )
+    common = dict(TINY_RUN, seed=0)
     experiment(n_epochs=3, results_dir=str(tmp_path / "whole"), **common)
     experiment(n_epochs=2, results_dir=str(tmp_path / "extended"), **common)
     (tmp_path / "extended" / "0" / "done").unlink()
