@@ -131,12 +131,21 @@ TERRAIN_PRESETS: dict[str, TerrainConfig] = {
 
 
 def terrain_option(
-    terrain: str | TerrainConfig | Terrain | None, curriculum: bool = True, max_initial_level: int = 0
+    terrain: str | TerrainConfig | Terrain | None,
+    curriculum: bool = True,
+    max_initial_level: int = 0,
+    tracking: bool = False,
 ) -> tuple[Terrain | None, tuple[Hook, ...]]:
     """(Terrain or None, hooks) of a task's ``terrain`` option: None (flat ground), a preset name
-    of ``TERRAIN_PRESETS``, a ``TerrainConfig`` or a generated ``Terrain``."""
+    of ``TERRAIN_PRESETS``, a ``TerrainConfig`` or a generated ``Terrain``. ``tracking``: the task
+    tracks a clip in the world, which terrain refuses (the clip's root positions are flat-ground ones)."""
     if terrain is None:
         return None, ()
+    if tracking:
+        raise ValueError(
+            "tracking compares root positions with the clip's flat-ground ones; it does not run on "
+            "terrain yet (pass tracking=False)"
+        )
     if isinstance(terrain, str):
         if terrain not in TERRAIN_PRESETS:
             raise ValueError(

@@ -227,12 +227,7 @@ class UnitreeG1(LocoEnv):
         wrist_forces = cls._forces(forces, force_mode, force_curriculum)
         if wrist_forces is not None:
             hooks.append(wrist_forces)
-        if terrain is not None and tracking is not False:
-            raise ValueError(
-                "tracking compares root positions with the clip's flat-ground ones; it does not run on "
-                "terrain yet (pass tracking=False)"
-            )
-        ground, terrain_hooks = terrain_option(terrain, terrain_curriculum)
+        ground, terrain_hooks = terrain_option(terrain, terrain_curriculum, tracking=tracking is not False)
         hooks.extend(terrain_hooks)  # last: it moves the start state the others set onto its tile
         groups = {"disc": DISCRIMINATOR_TERMS}
         terminations = ()

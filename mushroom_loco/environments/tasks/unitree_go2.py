@@ -295,12 +295,7 @@ class UnitreeGo2(LocoEnv):
             hooks.append(ModelRandomizer(randomization, redraw="reset"))
         if pushes:
             hooks.append(VelocityPush() if pushes is True else pushes)
-        if terrain is not None and tracker is not None:
-            raise ValueError(
-                "tracking compares root positions with the clip's flat-ground ones; "
-                "it does not run on terrain yet"
-            )
-        ground, terrain_hooks = terrain_option(terrain, terrain_curriculum)
+        ground, terrain_hooks = terrain_option(terrain, terrain_curriculum, tracking=tracker is not None)
         hooks.extend(terrain_hooks)  # last: it moves the start state the others set onto its tile
         observes_phase = reference is not None and (policy_phase or bool(go2_task.gaits))
         policy = POLICY_TERMS + (("phase_linear",) if observes_phase else ())
