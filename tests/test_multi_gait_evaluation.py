@@ -78,3 +78,21 @@ def test_sampled_commands_on_a_reference_task():
     np.testing.assert_allclose(clip.core.goal[:, 0], 1.5)
     with pytest.raises(ValueError, match="for reference tasks"):
         BatchedLocoEnv("UnitreeGo2.velocity", 1, sampled_commands=True)
+
+
+def test_the_sweep_figure_is_written_and_bad_rows_refused(tmp_path):
+    from mushroom_loco.plotting.velocity_sweep import plot_velocity_sweep
+
+    rows = [
+        dict(gait=g, command_vx=vx, command_yaw=wz, vel_x_rms=0.1 * vx, yaw_rms=0.2, fell=vx > 1)
+        for g in ("trot", "pace")
+        for vx in (0.0, 1.0, 2.0)
+        for wz in (-1.5, 1.5)
+    ]
+    path = plot_velocity_sweep(rows, tmp_path / "sweep.png")
+    assert path.stat().st_size > 10_000
+    assert not list(tmp_path.glob(".*tmp*"))  # written through a temporary name
+    with pytest.raises(ValueError, match="yaw_rms"):
+        plot_velocity_sweep([{k: v for k, v in rows[0].items() if k != "yaw_rms"}], tmp_path / "x.png")
+    with pytest.raises(ValueError, match="at least one"):
+        plot_velocity_sweep([], tmp_path / "x.png")
