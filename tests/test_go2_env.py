@@ -128,6 +128,28 @@ def test_kinematic_replay_scores_the_imitation_terms_at_their_maximum(task):
     np.testing.assert_allclose(env.core.reward.terms["body_height"](ctx), 0.0, atol=1e-20)
 
 
+def test_the_footfall_term_pays_the_clips_contacts_and_not_their_opposite():
+    env = LocoEnv.make("UnitreeGo2.pace", seed=0, reward_weights="paper_contacts", **QUIET)
+    env.reset()
+    reference = env.reference
+    assert "imitation_foot_contacts" in env.core.reward.groups["imitation"]
+    # the pace clip: feet on the ground 59-71 % of the time, the lateral pairs together
+    np.testing.assert_allclose(reference.foot_contacts.mean(0), [0.59, 0.67, 0.67, 0.71], atol=0.01)
+    rows = np.arange(0, reference.length, 37)
+    clip, term = reference.clip, env.core.reward.terms["imitation_foot_contacts"]
+    reference.frame = rows
+    for contacts, expected in ((reference.foot_contacts[rows], 1.0), (~reference.foot_contacts[rows], 0.0)):
+        view = StateView(
+            env.layout, env.robot, env.model, clip.qpos[rows], clip.qvel[rows], contacts=contacts
+        )
+        ctx = RewardContext(
+            view, np.zeros(len(rows), bool), None, None, None, env.info.dt, np.ones(len(rows), bool)
+        )
+        np.testing.assert_allclose(term(ctx), expected)
+    with pytest.raises(ValueError, match="paper_contacts"):
+        LocoEnv.make("UnitreeGo2.pace", reward_weights="contacts")
+
+
 @pytest.mark.parametrize("task", REFERENCE_TASKS)
 def test_reference_state_init_with_the_full_prior_and_zero_action_stays_up_two_seconds(task):
     env = LocoEnv.make(f"UnitreeGo2.{task}", seed=1, **QUIET)

@@ -175,7 +175,7 @@ def experiment(
         n_steps_per_env: rollout steps per world and iteration (samples: n_envs × n_steps_per_env);
         n_eval_envs: worlds of the evaluation (the prior off);
         n_eval_steps: control steps of each evaluation;
-        reward_weights: paper | code;
+        reward_weights: paper | paper_contacts (Table 4 and the clip's footfalls paid) | code;
         randomization: APEX's domain randomization in training (and evaluation);
         pushes: APEX's pushes in training;
         eval_pushes: pushes while evaluating (off: Table 2 measures tracking, not recovery);

@@ -14,6 +14,8 @@ imitation terms read a ``ReferenceMotion`` hook passed as a parameter.
   imitation_foot_positions  exp(−Σ_feet ‖p − p_ref‖² / σ), feet relative to the base in the
                             heading frame, σ 0.01
   imitation_orientation     exp(−‖quat − quat_ref‖² / σ), σ 0.5 (the APEX authors' code)
+  imitation_foot_contacts   mean_feet 1[contact = the clip's contact] (not APEX's: the pace's rear
+                            feet lift 2.6-2.8 cm in its clip, which the foot-position term barely sees)
 """
 
 from __future__ import annotations
@@ -127,6 +129,18 @@ class ImitationOrientation(RewardTerm):
         return np.exp(-np.sum(err * err, axis=-1) / self.sigma)
 
 
+class ImitationFootContacts(RewardTerm):
+    """The fraction of feet whose contact state is the clip's at the scored frame: pays for the
+    footfall pattern itself, which position terms with σ 0.01 m² hardly see for low swings."""
+
+    def __init__(self, reference: ReferenceMotion) -> None:
+        self.reference = reference
+
+    def __call__(self, ctx: RewardContext) -> np.ndarray:
+        wanted = self.reference.foot_contacts[self.reference.scored_frame]
+        return np.mean(ctx.view.foot_contacts == wanted, axis=-1)
+
+
 for _name, _factory in {
     "lin_vel_tracking": LinearVelocityTracking,
     "ang_vel_tracking": AngularVelocityTracking,
@@ -136,6 +150,7 @@ for _name, _factory in {
     "joint_acceleration": JointAcceleration,
     "imitation_joint_angles": ImitationJointAngles,
     "imitation_foot_positions": ImitationFootPositions,
+    "imitation_foot_contacts": ImitationFootContacts,
     "imitation_orientation": ImitationOrientation,
 }.items():
     REWARD_TERMS.register(_name, _factory)

@@ -80,7 +80,8 @@ DISCRIMINATOR_TERMS = (
     "joint_vel",
     "base_height",
 )
-REWARD_WEIGHTS = ("paper", "code", "deepmimic")  # APEX Table 4, the APEX authors' code, DeepMimic
+# APEX Table 4, Table 4 with the clip's footfalls paid (ours), the APEX authors' code, DeepMimic
+REWARD_WEIGHTS = ("paper", "paper_contacts", "code", "deepmimic")
 OBS_SCALES = {
     "goal": np.array([2.0, 2.0, 0.25]),
     "joint_vel": 0.05,
@@ -133,8 +134,14 @@ def scaled_by(groups: dict[str, dict], factor: float) -> dict[str, dict]:
 
 
 def reward_groups(weights: str, reference: ReferenceMotion | None) -> dict[str, dict]:
-    """APEX Table 4 (``weights="paper"``) or the authors' code (``"code"``, go2_config.py)."""
+    """APEX Table 4 (``weights="paper"``), the authors' code (``"code"``, go2_config.py), or Table 4
+    with the clip's footfalls paid in the imitation group (``"paper_contacts"``, a deviation of ours)."""
     height = (-30.0, {"reference": reference}) if reference is not None else (-30.0, {})
+    if weights == "paper_contacts":  # Table 4 plus the clip's footfalls (not the paper's)
+        groups = reward_groups("paper", reference)
+        if reference is not None:
+            groups["imitation"]["imitation_foot_contacts"] = (1.0, {"reference": reference})
+        return groups
     if weights == "paper":
         task = {
             "lin_vel_tracking": 1.0,
@@ -163,7 +170,7 @@ def reward_groups(weights: str, reference: ReferenceMotion | None) -> dict[str, 
             "imitation_orientation": 0.5,
         }
     else:
-        raise ValueError(f"unknown reward weights {weights!r}; expected 'paper' or 'code'")
+        raise ValueError(f"unknown reward weights {weights!r}; expected 'paper', 'paper_contacts' or 'code'")
     if reference is None:
         return {"task": task}
     with_reference = {name: (w, {"reference": reference}) for name, w in imitation.items()}
@@ -176,7 +183,9 @@ class UnitreeGo2(LocoEnv):
 
     Args:
         task (str, "trot"): one of ``GO2_TASKS``;
-        reward_weights (str, "paper"): "paper" (Table 4), "code" (the authors' go2_config.py) or
+        reward_weights (str, "paper"): "paper" (Table 4), "paper_contacts" (Table 4 and
+            ``imitation_foot_contacts``, weight 1, in the imitation group), "code" (the authors'
+            go2_config.py) or
             "deepmimic" (DeepMimic's imitation terms as the group "imitation", per step, beside
             the paper's task group; needs ``tracking``);
         randomization (RandomizationRanges | None, APEX_RANDOMIZATION): per-world parameters redrawn
