@@ -15,7 +15,7 @@ import inspect
 import shlex
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from experiment_launcher import Launcher
 
@@ -27,7 +27,9 @@ class Study:
     """One study's grids and schedules, and the SLURM resources of one job.
 
     n_cores: cores per job, or per experiment when ``cores_per_experiment`` (a job then asks
-    for ``n_cores`` × experiments in parallel).
+    for ``n_cores`` × experiments in parallel). ``full_by_grid``: a grid's changes to the full
+    schedule (the budget its published numbers were measured at); the quick schedule is the same
+    for every grid.
     """
 
     name: str
@@ -40,6 +42,14 @@ class Study:
     memory_per_core: int = 3000
     days: int = 0
     hours: int = 24
+    full_by_grid: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        unknown = sorted(set(self.full_by_grid) - set(self.grids.names()))
+        if unknown:
+            raise ValueError(
+                f"full_by_grid names grids {unknown} that {self.name} lacks: {self.grids.names()}"
+            )
 
     def grid(self, name: str) -> list[dict]:
         """Configurations of one grid (fresh copies, so callers may change them)."""
@@ -123,9 +133,12 @@ def build_launcher(
     the SLURM scripts call (default: this one). ``backend``/``device``: the physics backend of every
     run (the study's experiment must take them); a warp run off the CPU asks SLURM for a GPU.
     """
-    schedule = study.quick if quick else study.full
     experiments = [
-        dict(grid__=name, **config, **schedule)
+        dict(
+            grid__=name,
+            **config,
+            **(study.quick if quick else {**study.full, **study.full_by_grid.get(name, {})}),
+        )
         for name in study.grid_names(grid_name)
         for config in study.grid(name)
     ]

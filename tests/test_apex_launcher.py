@@ -37,12 +37,14 @@ def load_launcher():
     [
         (
             "table2",
-            12,
+            16,
             [
                 "--env_name UnitreeGo2.canter",
                 "gait___pace/method___single_critic",
                 "--gait pronk",
                 "--best_metric vel_x_rms",
+                "gait___canter/method___amp",
+                "--n_epochs 30",
             ],
         ),
         ("table2_v1", 12, ["--mdp v1", "gait___trot/method___motion_imitation"]),
@@ -50,7 +52,7 @@ def load_launcher():
         ("multi_gait", 2, ["--env_name UnitreeGo2.gaits", "gait___gaits/method___motion_imitation"]),
         ("multi_gait_commands", 2, ["--env_name UnitreeGo2.gaits", "--sampled_commands True"]),
         ("adversarial", 10, ["gait___pace/method___amp_bce", "--method add", "--method deepmimic"]),
-        ("all", 41, ["grid___schedules/", "grid___table2/", "grid___table2_v1/", "grid___adversarial/"]),
+        ("all", 45, ["grid___schedules/", "grid___table2/", "grid___table2_v1/", "grid___adversarial/"]),
     ],
 )
 def test_test_mode_writes_a_slurm_script_per_run_and_submits_nothing(
@@ -63,8 +65,9 @@ def test_test_mode_writes_a_slurm_script_per_run_and_submits_nothing(
     assert len(scripts) == n_configs * 5 and printed.count("sbatch ") == n_configs * 5
     text = "\n".join(script.read_text() for script in scripts)
     assert "mushroom_loco/experiments/apex.py" in text and "--cpus-per-task 1" in text
-    # the FULL schedule: 60 × 25 × 64 × 64 = 6.1 M samples per run
-    assert "--n_epochs 60 --n_iterations_per_epoch 25 --n_envs 64 --n_steps_per_env 64" in text
+    # the FULL schedule: 60 × 25 × 64 × 64 = 6.1 M samples per run; table2 at its results' 30 epochs
+    epochs = {"table2": 30, "multi_gait_commands": 40}.get(grid, 60)
+    assert f"--n_epochs {epochs} --n_iterations_per_epoch 25 --n_envs 64 --n_steps_per_env 64" in text
     assert all(f"--seed {s}" in text for s in range(5))
     for piece in expected:
         assert piece in text, piece
@@ -95,7 +98,7 @@ def test_parallel_jobs_ask_for_a_core_per_run_and_only_selects_a_slice(tmp_path,
     )
     launcher.run(local=False, test=True)
     scripts = sorted((tmp_path / "apex_go2_table2" / "slurm_files").glob("*.sh"))
-    assert len(scripts) == 3  # 3 methods × 5 seeds, 5 per job
+    assert len(scripts) == 4  # 4 methods × 5 seeds, 5 per job
     text = "\n".join(s.read_text() for s in scripts)
     assert "--cpus-per-task 5" in text and "UnitreeGo2.pace" not in text
     assert "--n_epochs 2 --n_iterations_per_epoch 2 --n_envs 8 --n_steps_per_env 16 --n_eval_envs 4" in text
@@ -104,7 +107,7 @@ def test_parallel_jobs_ask_for_a_core_per_run_and_only_selects_a_slice(tmp_path,
     again = launcher_module.build_launcher("table2", quick=True, base_dir=str(tmp_path), use_timestamp=False)
     capsys.readouterr()
     again.run(local=True, test=True)
-    assert capsys.readouterr().out.count("experiment(") == 12 * 5
+    assert capsys.readouterr().out.count("experiment(") == 16 * 5
     assert not (tmp_path / "apex_go2_table2" / "grid___table2").exists()
     with pytest.raises(ValueError, match="no such key"):
         launcher_module.build_launcher(
@@ -302,3 +305,11 @@ def test_a_warp_grid_asks_slurm_for_a_gpu_and_passes_the_backend(tmp_path, capsy
     assert physics_of(study, "mujoco", "") == {}
     with pytest.raises(ValueError, match="C MuJoCo only"):
         physics_of(study, "warp", "cuda")
+
+
+def test_a_grid_budget_for_a_grid_the_study_lacks_is_refused():
+    from dataclasses import replace
+
+    study = load_launcher().STUDY
+    with pytest.raises(ValueError, match=r"\['table3'\]"):
+        replace(study, full_by_grid={"table3": dict(n_epochs=1)})

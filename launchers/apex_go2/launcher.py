@@ -6,8 +6,9 @@
     python launchers/apex_go2/launcher.py --grid table2 --quick --local --seeds 1
     python launchers/apex_go2/launcher.py --grid table2 --local --only gait=trot --no-timestamp
 
-Grids: ``table2`` the gaits trot, pace, pronk, canter × APEX, motion imitation (no prior) and the
-single-critic ablation (A.6), under the authors' reading of the MDP (``mdp="authors"``,
+Grids: ``table2`` the gaits trot, pace, pronk, canter × APEX, motion imitation (no prior), the
+single-critic ablation (A.6) and AMP (Table 2's AMP row: same clips, DR and task/regularization
+rewards, the prior off), under the authors' reading of the MDP (``mdp="authors"``,
 docs/apex_mdp.md; agent_best by Table 2's forward error); ``table2_v1`` the same under our first
 reading (``mdp="v1"``: what docs/results/apex_go2's first tables ran); ``adversarial`` trot and
 pace × APEX, AMP (least squares), AMP
@@ -18,8 +19,10 @@ discrete; APEX, trot); ``multi_gait`` the task ``UnitreeGo2.gaits`` × APEX and 
 
 Schedule: the default is our CPU budget, not the paper's 1 k iterations × 4096 worlds: 60 epochs ×
 25 PPO iterations × 64 worlds × 64 steps (6.1 M samples, 25-45 min per run on one core; every
-epoch ends with a 16-world × 500-step evaluation, prior off). ``--quick`` is a smoke run (2 epochs
-× 2 iterations × 8 worlds × 16 steps, evaluation 4 worlds × 50 steps).
+epoch ends with a 16-world × 500-step evaluation, prior off); ``table2`` runs 30 epochs (3.07 M
+samples, the budget of docs/results/apex_go2/authors), ``multi_gait_commands`` 40 (4.1 M).
+``--quick`` is a smoke run (2 epochs × 2 iterations × 8 worlds × 16 steps, evaluation 4 worlds × 50
+steps).
 
 Results: ``<base-dir>/apex_go2_<grid>[_<timestamp>]/grid___<grid>/gait___<gait>/method___<method>/
 <seed>/`` (``schedules`` adds ``prior_kind___<kind>`` after the gait); ``--no-timestamp`` reuses the
@@ -44,7 +47,7 @@ from mushroom_loco.registry import Registry  # noqa: E402
 
 EXPERIMENT_MODULE = "mushroom_loco.experiments.apex"
 GAITS = ("trot", "pace", "pronk", "canter")
-METHODS = ("apex", "motion_imitation", "single_critic")
+METHODS = ("apex", "motion_imitation", "single_critic", "amp")
 # the adversarial baselines (AMP in both forms, ADD) and the DeepMimic tracking baseline, beside APEX
 ADVERSARIAL_METHODS = ("apex", "amp", "amp_bce", "add", "deepmimic")
 PRIOR_KINDS = ("exponential", "cosine", "discrete")
@@ -67,7 +70,10 @@ GRIDS.register(
 )
 GRIDS.register(
     "table2_v1",
-    [dict(gait__=g, method__=m, env_name=f"UnitreeGo2.{g}", mdp="v1") for g, m in product(GAITS, METHODS)],
+    [
+        dict(gait__=g, method__=m, env_name=f"UnitreeGo2.{g}", mdp="v1")
+        for g, m in product(GAITS, METHODS[:3])  # what the v1 tables ran (no AMP row)
+    ],
 )
 GRIDS.register(
     "adversarial",
@@ -110,6 +116,8 @@ STUDY = Study(
     cores_per_experiment=True,
     memory_per_core=4000,
     hours=4,
+    # the budgets docs/results/apex_go2/authors was measured at (3.07 M and 4.1 M samples per run)
+    full_by_grid={"table2": dict(n_epochs=30), "multi_gait_commands": dict(n_epochs=40)},
 )
 
 
