@@ -130,3 +130,17 @@ def test_the_evaluations_log_the_gait(tmp_path):
     for mode in ("stochastic", "deterministic"):
         assert {f"periodicity_{mode}", f"double_step_fraction_{mode}", f"R_gait_{mode}"} <= set(row)
         assert row[f"R_gait_{mode}"] <= row[f"R_{mode}"] + 1e-9
+        # the expert (MPC data of 300 samples) steps: the cadence is judged against it
+        assert row[f"R_cadence_{mode}"] <= row[f"R_gait_{mode}"] + 1e-9 and f"cadence_ratio_{mode}" in row
+
+
+def test_the_cadence_score_halves_a_gait_twice_or_half_as_fast_as_the_experts():
+    from mushroom_loco.evaluation.gait import cadence_score
+
+    assert cadence_score(900.0, 4.0, 2.0) == (2.0, 450.0)
+    assert cadence_score(900.0, 1.0, 2.0) == (0.5, 450.0)
+    assert cadence_score(900.0, 2.0, 2.0) == (1.0, 900.0)
+    assert cadence_score(900.0, 0.0, 2.0) == (0.0, 0.0)  # never steps
+    assert cadence_score(900.0, float("nan"), 2.0)[1] == 0.0
+    with pytest.raises(ValueError, match="expert's touchdowns"):
+        cadence_score(900.0, 2.0, 0.0)

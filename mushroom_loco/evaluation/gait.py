@@ -17,7 +17,9 @@ From foot contacts and foot heights over time (a rollout's or a dataset's):
 
 ``gait_score(R, metrics) = R · periodicity · (1 − double-step fraction) / max(1, steps per stride)``:
 the thesis's return, discounted for a gait that is not periodic, bounces or steps twice per stride
-(a best-agent choice can use it).
+(a best-agent choice can use it). ``cadence_score(R_gait, touchdowns, expert's touchdowns)`` further
+divides by max(ρ, 1/ρ), ρ the policy's touchdowns per second over the expert's: a gait that steps
+twice as fast (or half as fast) as the demonstrations scores half (``R_cadence``).
 """
 
 from __future__ import annotations
@@ -127,6 +129,19 @@ def gait_score(r_value: float, metrics: dict[str, float]) -> float:
     steps = metrics.get("steps_per_stride", 1.0)
     extra = max(1.0, steps) if np.isfinite(steps) else 1.0
     return float(r_value * max(metrics["periodicity"], 0.0) * (1.0 - metrics["double_step_fraction"]) / extra)
+
+
+def cadence_score(
+    r_gait: float, touchdowns_per_s: float, expert_touchdowns_per_s: float
+) -> tuple[float, float]:
+    """(ρ, R_gait / max(ρ, 1/ρ)): ρ the cadence over the expert's; a policy that never steps
+    (ρ = 0 or NaN) scores 0."""
+    if not expert_touchdowns_per_s > 0:
+        raise ValueError(f"expected the expert's touchdowns per second > 0, got {expert_touchdowns_per_s}")
+    ratio = touchdowns_per_s / expert_touchdowns_per_s
+    if not ratio > 0:
+        return float(ratio) if np.isfinite(ratio) else float("nan"), 0.0
+    return float(ratio), float(r_gait / max(ratio, 1.0 / ratio))
 
 
 def mean_gait_metrics(parts: list[dict[str, float]]) -> dict[str, float]:

@@ -17,10 +17,13 @@ def episode_bounds(dataset: list) -> list[tuple[int, int]]:
     return list(zip(starts.tolist(), (lasts + 1).tolist()))
 
 
-def episode_metrics(dataset: list, info: dict, gamma: float, dt: float | None = None) -> dict[str, float]:
+def episode_metrics(
+    dataset: list, info: dict, gamma: float, dt: float | None = None, expert_touchdowns: float | None = None
+) -> dict[str, float]:
     """Mean R, episode length and discounted return J over the dataset's complete episodes; with the
     feet recorded in ``info`` (``foot_contacts``, ``foot_heights``: ``LocoWorlds.record_feet``) and
-    the control step ``dt``, also the gait's numbers (``gait.gait_metrics``) and ``R_gait``."""
+    the control step ``dt``, also the gait's numbers (``gait.gait_metrics``) and ``R_gait``; with the
+    expert's touchdowns per second, ``cadence_ratio`` and ``R_cadence`` (``gait.cadence_score``)."""
     bounds = episode_bounds(dataset)
     if not bounds:
         raise ValueError("the dataset holds no complete episode")
@@ -33,7 +36,7 @@ def episode_metrics(dataset: list, info: dict, gamma: float, dt: float | None = 
         returns.append(float(np.sum(rewards[start:stop] * gamma ** np.arange(stop - start))))
     metrics = {"R": float(np.mean(r_values)), "length": float(np.mean(lengths)), "J": float(np.mean(returns))}
     if dt is not None and "foot_contacts" in info:
-        from mushroom_loco.evaluation.gait import gait_metrics, gait_score, mean_gait_metrics
+        from mushroom_loco.evaluation.gait import cadence_score, gait_metrics, gait_score, mean_gait_metrics
 
         contacts, heights = np.asarray(info["foot_contacts"], bool), np.asarray(info["foot_heights"], float)
         gait = mean_gait_metrics(
@@ -41,4 +44,9 @@ def episode_metrics(dataset: list, info: dict, gamma: float, dt: float | None = 
         )
         metrics.update(gait)
         metrics["R_gait"] = gait_score(metrics["R"], gait) if gait else 0.0
+        if expert_touchdowns is not None:
+            touchdowns = gait.get("touchdowns_per_s", float("nan")) if gait else float("nan")
+            metrics["cadence_ratio"], metrics["R_cadence"] = cadence_score(
+                metrics["R_gait"], touchdowns, expert_touchdowns
+            )
     return metrics

@@ -63,7 +63,9 @@ class WalkingEvaluator:
         record_world (int, None): keep world ``record_world``'s foot heights and contacts of the
             last call in ``self.recording`` (for plots);
         deterministic (bool, True): evaluate the policy's mean; False samples its actions (the
-            thesis evaluated and picked its agents on the stochastic policy).
+            thesis evaluated and picked its agents on the stochastic policy);
+        expert_touchdowns (float, None): the demonstrations' touchdowns per second per foot; given,
+            the metrics add ``cadence_ratio`` and ``R_cadence`` (``gait.cadence_score``).
     """
 
     def __init__(
@@ -72,11 +74,13 @@ class WalkingEvaluator:
         n_steps: int = 1000,
         record_world: int | None = None,
         deterministic: bool = True,
+        expert_touchdowns: float | None = None,
     ) -> None:
         if n_steps < 2:
             raise ValueError(f"WalkingEvaluator needs n_steps >= 2, got {n_steps}")
         self.env, self.n_steps, self.record_world = env, int(n_steps), record_world
         self.deterministic = bool(deterministic)
+        self.expert_touchdowns = expert_touchdowns
         core = env.core
         self._lin_vel, self._z = core._idx.lin_vel, core._z
         self._heading_goal = bool(getattr(core, "_heading_goal", False))
@@ -127,7 +131,7 @@ class WalkingEvaluator:
                 "contacts": contacts[1 : length[w] + 1, w],
                 "dt": np.asarray(core.dt),
             }
-        from mushroom_loco.evaluation.gait import gait_metrics, gait_score, mean_gait_metrics
+        from mushroom_loco.evaluation.gait import cadence_score, gait_metrics, gait_score, mean_gait_metrics
 
         metrics = {
             "R": float(r_sum.mean()),
@@ -152,4 +156,8 @@ class WalkingEvaluator:
         gait = mean_gait_metrics(gaits)
         metrics.update({key: gait[key] for key in GAIT_KEYS if key in gait})
         metrics["R_gait"] = gait_score(metrics["R"], gait) if gait else 0.0
+        if getattr(self, "expert_touchdowns", None) is not None:  # evaluators pickled before: none
+            metrics["cadence_ratio"], metrics["R_cadence"] = cadence_score(
+                metrics["R_gait"], gait.get("touchdowns_per_s", float("nan")), self.expert_touchdowns
+            )
         return metrics

@@ -37,13 +37,14 @@ from mushroom_loco.experiments.common.demonstrations import demonstrations_for
 from mushroom_loco.experiments.common.options import HyperParameters
 from mushroom_loco.experiments.common.runner import check_counts, write_json
 from mushroom_loco.experiments.common.study import physics_options, run_study, train_eval_envs
-from mushroom_loco.experiments.common.trainers import OnPolicyTrainer
+from mushroom_loco.experiments.common.trainers import OnPolicyTrainer, expert_cadence
 
 # the state-only members of the GAIL family and AMP: their presets (adversarial.PRESETS)
 ALGORITHMS = {"GAILfO": False, "VAILfO": True, "AMP": False, "AMP_BCE": False}  # name -> variational
 AIR_TIME_THRESHOLD = 0.25  # s: the MPC expert's swings last 0.2 s (trot period 0.5 s, duty 0.6)
 TRACKING = "tracking"  # no discriminator: the env tracks the expert's gait cycles (a1_reference)
-BEST_METRICS = {"R": "max", "episode_length": "max", "R_gait": "max"}  # R_gait: evaluation/gait.py
+# R_gait, R_cadence: evaluation/gait.py
+BEST_METRICS = {"R": "max", "episode_length": "max", "R_gait": "max", "R_cadence": "max"}
 RESUMABLE_KEYS = ("n_epochs", "checkpoint_every", "torch_threads", "results_dir", "physics_threads")
 
 # Our fast configuration (docs/results/time_to_walk: the one-change-at-a-time table behind it):
@@ -191,7 +192,8 @@ def experiment(
                 pairs, algorithm, disc_config, disc_frames, absorbing, ppo_config.gamma, style_scale, seed
             )
         runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=groups, style=style)
-        return OnPolicyTrainer(runner, WalkingEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
+        evaluator = WalkingEvaluator(eval_env, n_eval_steps, expert_touchdowns=expert_cadence(dataset))
+        return OnPolicyTrainer(runner, evaluator, n_iterations_per_epoch)
 
     disc_record = {"discriminator": disc_config.to_dict()} if disc_config else {}
     record = {**hyper, "labels": labels, **disc_record}

@@ -40,6 +40,7 @@ from mushroom_loco.experiments.common.study import physics_options, run_study
 from mushroom_loco.experiments.common.trainers import (
     ImitationTrainer,
     check_imitation_counts,
+    expert_cadence,
     imitation_log_line,
 )
 from mushroom_loco.registry import Registry
@@ -64,6 +65,8 @@ BEST_METRICS = {
     "R_deterministic": "max",
     "R_gait_stochastic": "max",
     "R_gait_deterministic": "max",
+    "R_cadence_stochastic": "max",  # R_gait discounted for a cadence off the expert's
+    "R_cadence_deterministic": "max",
 }
 
 # The experiment's hyper-parameters are the fields of these configs, as keyword arguments
@@ -241,7 +244,7 @@ def build_trainer(
     obs_mask = env.observation.mask(env.observations["disc"].parts) if foot_forces else None
     agent = algo(env.info, demos, policy_config, disc_config, obs_mask=obs_mask, seed=seed)
     core = VectorCore(agent, env) if batched else Core(agent, env)
-    return ImitationTrainer(agent, env, core, *steps)
+    return ImitationTrainer(agent, env, core, *steps, expert_touchdowns=expert_cadence(dataset))
 
 
 def _make_env(env_name: str, dataset, n_envs: int, batched: bool, seed: int, options: dict):

@@ -28,6 +28,7 @@ from mushroom_loco.experiments.common.study import physics_options, run_study
 from mushroom_loco.experiments.common.trainers import (
     ImitationTrainer,
     check_imitation_counts,
+    expert_cadence,
     imitation_log_line,
 )
 from mushroom_loco.experiments.imitation import BEST_METRICS
@@ -141,7 +142,7 @@ def _build_trainer(
     )
     agent = DACfO(env.info, demos, sac_config, disc_config, seed=seed)
     core = VectorCore(agent, env) if n_envs > 1 else Core(agent, env)
-    return OffPolicyTrainer(agent, env, core, *steps)
+    return OffPolicyTrainer(agent, env, core, *steps, expert_touchdowns=expert_cadence(dataset))
 
 
 HYPER_PARAMETERS.expose(experiment)

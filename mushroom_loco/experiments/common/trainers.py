@@ -37,6 +37,15 @@ def episode_reward_sums(core) -> dict[str, float]:
     }
 
 
+def expert_cadence(dataset) -> float | None:
+    """Touchdowns per second per foot of the demonstrations (mean over feet), None without contacts."""
+    if getattr(dataset, "contacts", None) is None:
+        return None
+    from mushroom_loco.evaluation.walking import gait_statistics
+
+    return float(np.mean(gait_statistics(dataset)["touchdowns_per_s"]))
+
+
 def discriminator_stats(fit_logs: list[dict]) -> dict[str, float]:
     """Means of the discriminator's fit statistics over ``fit_logs`` (NaN where none logged one)."""
     stats = {}
@@ -90,11 +99,19 @@ class ImitationTrainer:
     agent_suffix = ".msh"
 
     def __init__(
-        self, agent, env, core, n_steps_per_epoch: int, n_steps_per_fit: int, n_eval_episodes: int
+        self,
+        agent,
+        env,
+        core,
+        n_steps_per_epoch: int,
+        n_steps_per_fit: int,
+        n_eval_episodes: int,
+        expert_touchdowns: float | None = None,
     ) -> None:
         self.agent, self.env, self.core = agent, env, core
         self.n_steps_per_epoch, self.n_steps_per_fit = n_steps_per_epoch, n_steps_per_fit
         self.n_eval_episodes = n_eval_episodes
+        self.expert_touchdowns = expert_touchdowns  # the demonstrations' cadence: R_cadence
         self.env_steps = 0
         self._fits_before = 0
 
@@ -129,7 +146,13 @@ class ImitationTrainer:
                 data, info = self.core.evaluate(
                     n_episodes=self.n_eval_episodes, quiet=True, get_env_info=True
                 )
-                metrics = episode_metrics(data, info, self.env.info.gamma, dt=self.env.core.dt)
+                metrics = episode_metrics(
+                    data,
+                    info,
+                    self.env.info.gamma,
+                    dt=self.env.core.dt,
+                    expert_touchdowns=getattr(self, "expert_touchdowns", None),  # resumed older runs: none
+                )
                 row.update({f"{key}_{mode}": value for key, value in metrics.items()})
         finally:
             self.env.core.record_feet = False
