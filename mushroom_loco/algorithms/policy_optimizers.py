@@ -123,6 +123,34 @@ def build_policy_optimizer(mdp_info: MDPInfo, config: PolicyOptimizerConfig) -> 
     return POLICY_OPTIMIZERS.get(config.kind)(mdp_info, policy, critic_params, critic_fit, config)
 
 
+class CachedFisherTRPO(TRPO):
+    """mushroom-rl's TRPO with the KL's gradient graph built once per fit.
+
+    The policy's parameters stay put through the conjugate gradient's 25 Fisher-vector products and
+    the line search's first one, so each product is one backward pass through that graph instead
+    of a forward pass, the KL and two backward passes anew: the same arithmetic on the same values
+    (the thesis's curves replay), in about half the time of a fit's dominant cost.
+    """
+
+    _kl_gradient = None  # (obs, the flat ∇KL with its graph) during one fit's products
+
+    def _fisher_vector_product_t(self, p, obs, old_pol_dist):
+        if self._kl_gradient is None or self._kl_gradient[0] is not obs:
+            kl = self._compute_kl(obs, old_pol_dist)
+            grads = torch.autograd.grad(kl, self.policy.parameters(), create_graph=True)
+            self._kl_gradient = (obs, torch.cat([grad.view(-1) for grad in grads]))
+        kl_v = torch.sum(self._kl_gradient[1] * p)
+        grads_v = torch.autograd.grad(kl_v, self.policy.parameters(), retain_graph=True)
+        flat_grad_grad_kl = torch.cat([grad.contiguous().view(-1) for grad in grads_v]).data
+        return flat_grad_grad_kl + p * self._cg_damping()
+
+    def _line_search(self, *args) -> None:
+        try:  # its first product is at the conjugate gradient's parameters, then they move
+            super()._line_search(*args)
+        finally:
+            self._kl_gradient = None
+
+
 def _trpo(
     mdp_info: MDPInfo,
     policy: GaussianTorchPolicy,
@@ -130,7 +158,7 @@ def _trpo(
     critic_fit: dict,
     config: PolicyOptimizerConfig,
 ) -> TRPO:
-    return TRPO(
+    return CachedFisherTRPO(
         mdp_info,
         policy,
         critic_params,
