@@ -29,7 +29,8 @@ class Study:
     n_cores: cores per job, or per experiment when ``cores_per_experiment`` (a job then asks
     for ``n_cores`` × experiments in parallel). ``full_by_grid``: a grid's changes to the full
     schedule (the budget its published numbers were measured at); the quick schedule is the same
-    for every grid.
+    for every grid. ``paper``: the paper's own sizes (thousands of worlds: a GPU's budget, with
+    ``--backend warp``), None where the study has none.
     """
 
     name: str
@@ -43,6 +44,7 @@ class Study:
     days: int = 0
     hours: int = 24
     full_by_grid: dict = field(default_factory=dict)
+    paper: dict | None = None
 
     def __post_init__(self) -> None:
         unknown = sorted(set(self.full_by_grid) - set(self.grids.names()))
@@ -123,6 +125,7 @@ def build_launcher(
     use_timestamp: bool = True,
     only: dict[str, str] | None = None,
     python: str = sys.executable,
+    paper: bool = False,
     backend: str = "mujoco",
     device: str = "",
 ) -> Launcher:
@@ -133,12 +136,21 @@ def build_launcher(
     the SLURM scripts call (default: this one). ``backend``/``device``: the physics backend of every
     run (the study's experiment must take them); a warp run off the CPU asks SLURM for a GPU.
     """
-    experiments = [
-        dict(
-            grid__=name,
-            **config,
-            **(study.quick if quick else {**study.full, **study.full_by_grid.get(name, {})}),
+    if paper and (quick or study.paper is None):
+        raise ValueError(
+            f"the {study.name} study has no paper schedule"
+            if study.paper is None
+            else "--paper or --quick, not both"
         )
+
+    def schedule(name: str) -> dict:
+        if quick:
+            return study.quick
+        return study.paper if paper else {**study.full, **study.full_by_grid.get(name, {})}
+
+    # the schedule wins over a configuration's own keys (the paper's curriculum over the CPU one)
+    experiments = [
+        dict(grid__=name, **{**config, **schedule(name)})
         for name in study.grid_names(grid_name)
         for config in study.grid(name)
     ]
@@ -189,6 +201,11 @@ def parser(study: Study, description: str) -> argparse.ArgumentParser:
     parser.add_argument("--local", action="store_true", help="run with joblib here instead of SLURM")
     parser.add_argument("--test", action="store_true", help="build the grid and scripts, run/submit nothing")
     parser.add_argument("--quick", action="store_true", help="short schedule for a smoke run")
+    parser.add_argument(
+        "--paper",
+        action="store_true",
+        help="the paper's sizes (thousands of worlds: with --backend warp on a GPU)",
+    )
     parser.add_argument("--base-dir", default="./logs")
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument(
@@ -234,5 +251,6 @@ def main(study: Study, description: str, argv: Sequence[str] | None = None) -> N
         python=args.python,
         backend=args.backend,
         device=args.device,
+        paper=args.paper,
     )
     launcher.run(local=args.local, test=args.test)

@@ -313,3 +313,22 @@ def test_a_grid_budget_for_a_grid_the_study_lacks_is_refused():
     study = load_launcher().STUDY
     with pytest.raises(ValueError, match=r"\['table3'\]"):
         replace(study, full_by_grid={"table3": dict(n_epochs=1)})
+
+
+def test_the_paper_schedule_runs_the_papers_sizes_on_the_warp_backend(tmp_path, capsys):
+    launcher = load_launcher().build_launcher(
+        "table2",
+        quick=False,
+        base_dir=str(tmp_path),
+        use_timestamp=False,
+        only={"gait": "trot", "method": "apex"},
+        backend="warp",
+        device="cuda",
+        paper=True,
+    )
+    launcher.run(local=False, test=True)
+    text = "\n".join(s.read_text() for s in (tmp_path / "apex_go2_table2" / "slurm_files").glob("*.sh"))
+    assert "--n_envs 4096 --n_steps_per_env 24" in text and "--n_epochs 40" in text
+    assert "--backend warp" in text and "--gres=gpu:1" in text
+    with pytest.raises(ValueError, match="not both"):
+        load_launcher().build_launcher("table2", quick=True, base_dir=str(tmp_path), paper=True)

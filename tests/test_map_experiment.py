@@ -121,6 +121,16 @@ def load_launcher():
     return module
 
 
+def test_the_paper_schedule_has_maps_sizes_and_curriculum(tmp_path):
+    launcher = load_launcher().build_launcher(
+        "forces", quick=False, base_dir=str(tmp_path), use_timestamp=False, backend="warp", paper=True
+    )
+    launcher.run(local=False, test=True)
+    text = "\n".join(s.read_text() for s in (tmp_path / "map_g1_forces" / "slurm_files").glob("*.sh"))
+    assert "--n_epochs 800 --n_iterations_per_epoch 25 --n_envs 4096 --n_steps_per_env 32" in text
+    assert "--force_start 3000" in text and "--force_start 150" not in text  # the paper's curriculum wins
+
+
 @pytest.mark.parametrize(
     "grid, n_configs, expected",
     [

@@ -21,8 +21,9 @@ Schedule: the default is our CPU budget, not the paper's 1 k iterations × 4096 
 25 PPO iterations × 64 worlds × 64 steps (6.1 M samples, 25-45 min per run on one core; every
 epoch ends with a 16-world × 500-step evaluation, prior off); ``table2`` runs 30 epochs (3.07 M
 samples, the budget of docs/results/apex_go2/authors), ``multi_gait_commands`` 40 (4.1 M).
-``--quick`` is a smoke run (2 epochs × 2 iterations × 8 worlds × 16 steps, evaluation 4 worlds × 50
-steps).
+``--paper`` runs the paper's sizes (4096 worlds × 24 steps × 1000 iterations; a GPU's budget,
+with ``--backend warp``). ``--quick`` is a smoke run (2 epochs × 2 iterations × 8 worlds × 16
+steps, evaluation 4 worlds × 50 steps).
 
 Results: ``<base-dir>/apex_go2_<grid>[_<timestamp>]/grid___<grid>/gait___<gait>/method___<method>/
 <seed>/`` (``schedules`` adds ``prior_kind___<kind>`` after the gait); ``--no-timestamp`` reuses the
@@ -53,6 +54,10 @@ ADVERSARIAL_METHODS = ("apex", "amp", "amp_bce", "add", "deepmimic")
 PRIOR_KINDS = ("exponential", "cosine", "discrete")
 FULL = dict(
     n_epochs=60, n_iterations_per_epoch=25, n_envs=64, n_steps_per_env=64, n_eval_envs=16, n_eval_steps=500
+)
+# the paper's sizes (4096 worlds × 24 steps × 1000 iterations, 98 M samples): ``--paper --backend warp``
+PAPER = dict(
+    n_epochs=40, n_iterations_per_epoch=25, n_envs=4096, n_steps_per_env=24, n_eval_envs=256, n_eval_steps=500
 )
 QUICK = dict(
     n_epochs=2, n_iterations_per_epoch=2, n_envs=8, n_steps_per_env=16, n_eval_envs=4, n_eval_steps=50
@@ -118,6 +123,7 @@ STUDY = Study(
     hours=4,
     # the budgets docs/results/apex_go2/authors was measured at (3.07 M and 4.1 M samples per run)
     full_by_grid={"table2": dict(n_epochs=30), "multi_gait_commands": dict(n_epochs=40)},
+    paper=PAPER,
 )
 
 

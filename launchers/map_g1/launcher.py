@@ -15,7 +15,9 @@ Schedule: our CPU budget, not the paper's 20 k iterations × 4096 worlds: 40 epo
 iterations × 64 worlds × 32 steps (2.0 M samples per run; 1000 iterations), the curriculum
 shortened in proportion to start at iteration 150 and reach full force at 450 (the paper: 3000 and
 9000 of 20 000). Every epoch ends with a 16-world × 300-step (10 s) evaluation without forces; a
-finished run is evaluated under the test forces into test_forces.json. ``--quick`` is a smoke run.
+finished run is evaluated under the test forces into test_forces.json. ``--paper``: MAP's sizes
+(4096 worlds × 32 steps × 20 k iterations, the curriculum at 3000 / 9000; with ``--backend warp``
+on a GPU). ``--quick`` is a smoke run.
 
 Results: ``<base-dir>/map_g1_<grid>[_<timestamp>]/grid___<grid>/method___<m>/forces___<f>/<seed>/``;
 ``--no-timestamp`` reuses the folder, so a relaunch resumes. Table 1 and the curves:
@@ -44,6 +46,18 @@ CURRICULUM = dict(force_start=150, force_ramp=300)  # MAP's 3000 / 6000 of 20 k,
 FULL = dict(
     n_epochs=40, n_iterations_per_epoch=25, n_envs=64, n_steps_per_env=32, n_eval_envs=16, n_eval_steps=300
 )
+# MAP's sizes (4096 worlds × 32 steps × 20 k iterations, 2.6 B samples; curriculum at 3000 / +6000):
+# ``--paper --backend warp`` on a GPU
+PAPER = dict(
+    n_epochs=800,
+    n_iterations_per_epoch=25,
+    n_envs=4096,
+    n_steps_per_env=32,
+    n_eval_envs=256,
+    n_eval_steps=300,
+    force_start=3000,
+    force_ramp=6000,
+)
 QUICK = dict(
     n_epochs=2, n_iterations_per_epoch=2, n_envs=8, n_steps_per_env=16, n_eval_envs=4, n_eval_steps=30
 )
@@ -71,6 +85,7 @@ STUDY = Study(
     cores_per_experiment=True,
     memory_per_core=4000,
     hours=6,
+    paper=PAPER,
 )
 
 grid = STUDY.grid
