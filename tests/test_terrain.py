@@ -201,3 +201,27 @@ def test_the_g1_walks_onto_rough_ground_and_slopes_and_reads_heights_above_them(
     assert "height_scan" in core.observations["critic"].parts
     with pytest.raises(ValueError, match="does not run on terrain"):
         BatchedLocoEnv("UnitreeG1.walk", 1, terrain="rough", tracking=True)
+
+
+def test_a_world_that_reaches_its_tiles_edge_ends_its_episode_there():
+    """A fast gait would walk on into the neighbouring tiles and fall there: the evaluator stops it at
+    the edge (success decided on its own tile)."""
+    from mushroom_loco.evaluation.terrain import TerrainEvaluator
+
+    env = BatchedLocoEnv("UnitreeGo2.trot", 2, seed=0, terrain=SMALL, reference_state_init=False, **OFF)
+
+    class Pushed:  # the base carried forward at 2 m/s whatever the legs do
+        deterministic = True
+
+        def draw_action(self, obs):
+            env.core.qvel[:, 0] = 2.0
+            for i, data in enumerate(env.core.datas):
+                data.qvel[0] = 2.0
+            return np.zeros((len(obs), 12))
+
+    metrics = TerrainEvaluator(env, [("rough", 0)], n_steps=200)(Pushed())
+    tile = metrics["rough@0"]
+    assert tile["distance"] <= SMALL.tile_size / 2 + 0.1  # stopped at the edge, not 8 m on
+    assert tile["episode_length"] < 200
+    with pytest.raises(ValueError, match="do not fit"):
+        TerrainEvaluator(env, [("rough", 0)], n_features=6)

@@ -5,7 +5,8 @@ equivalent distance of the tile, without falling), the distance walked, the fall
 episode length, and whether the gait survives the ground: touchdowns per second, periodicity and
 double steps (``gait.gait_metrics``, foot heights above the ground under each foot) and the feet's
 pairing (``footfalls.contact_statistics``, of the tile's first world). The curriculum is
-switched off: a world stays on the tile it is put on.
+switched off: a world stays on the tile it is put on, and its episode ends where it reaches the
+tile's edge (a fast gait would otherwise walk on into the neighbouring tiles and fall there).
 """
 
 from __future__ import annotations
@@ -55,6 +56,12 @@ class TerrainEvaluator:
             raise ValueError(f"need n_steps >= 1 and n_features >= 0, got {n_steps} and {n_features}")
         self.env, self.tiles, self.n_steps = env, list(tiles), int(n_steps)
         self.success_distance = config.platform / 2 + n_features * config.step_width
+        self.edge_distance = config.tile_size / 2  # m from the centre: the next tile begins
+        if self.success_distance >= self.edge_distance:
+            raise ValueError(
+                f"{n_features} treads past the platform ({self.success_distance:.2f} m) do not fit in a "
+                f"{config.tile_size} m tile"
+            )
 
     def __call__(self, agent) -> dict[str, dict[str, float]]:
         from mushroom_loco.evaluation.footfalls import contact_statistics
@@ -89,7 +96,10 @@ class TerrainEvaluator:
                 alive, np.maximum(farthest, np.linalg.norm(core.qpos[:, :2] - start, axis=1)), farthest
             )
             fell |= absorbing & alive
-            alive &= ~(absorbing | info["timeout"])
+            left = (
+                np.linalg.norm(core.qpos[:, :2] - start, axis=1) >= self.edge_distance
+            )  # at the tile's edge
+            alive &= ~(absorbing | info["timeout"] | left)
             if not alive.any():
                 break
         agent.deterministic = was_deterministic
