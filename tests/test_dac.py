@@ -92,6 +92,36 @@ def test_the_discriminator_sees_only_state_pairs_and_scores_the_absorbing_state(
         DACfO(info(), Demonstrations(states=np.zeros((5, 4)), next_states=np.zeros((5, 4))), SMALL)
 
 
+def test_the_exact_absorbing_value_replaces_the_critics_on_absorbing_rows_only():
+    """absorbing_value="exact": a row whose next state is absorbing bootstraps from the closed form
+    (r_abs − α E log π) / (1 − γ); the others from the target critics as before."""
+    from dataclasses import replace
+
+    rng = np.random.default_rng(0)
+    demos = Demonstrations(states=rng.normal(size=(200, 3)), next_states=rng.normal(size=(200, 3)))
+    agent = DACfO(info(gamma=0.9), demos, replace(SMALL, absorbing_value="exact"))
+    learned = DACfO(info(gamma=0.9), demos, SMALL)
+    learned.actor.load_state_dict(agent.actor.state_dict())
+    learned.target_critics.load_state_dict(agent.target_critics.state_dict())
+    absorbed = agent.with_indicator(np.zeros((1, 3)), 1.0)
+    s2 = torch.as_tensor(np.concatenate([agent.with_indicator(rng.normal(size=(3, 3))), absorbed, absorbed]))
+    alpha = torch.tensor(0.2)
+    torch.manual_seed(0)
+    agent.generator.manual_seed(1)
+    exact = agent._next_values(s2, alpha)
+    learned.generator.manual_seed(1)
+    bootstrapped = learned._next_values(s2, alpha)
+    torch.testing.assert_close(exact[:3], bootstrapped[:3])  # live rows: the critics, same draws
+    r_abs = float(agent.style_reward(absorbed, np.zeros((1, 2)), absorbed)[0])
+    value = float(exact[3])
+    assert value == float(exact[4])
+    # the entropy term is drawn (64 actions): the value is r_abs / (1 − γ) plus α·entropy / (1 − γ)
+    assert abs(value - r_abs / 0.1) < 0.2 * 10 * 5  # |α log π| of a 2-D squashed Gaussian < 5 here
+    assert not torch.isclose(exact[3], bootstrapped[3])
+    with pytest.raises(ValueError, match="absorbing_value"):
+        SACConfig(absorbing_value="guessed")
+
+
 def test_sac_needs_a_bounded_action_box_and_sane_settings():
     unbounded = MDPInfo(
         Box(-np.ones(3), np.ones(3)), Box(-np.inf * np.ones(2), np.inf * np.ones(2)), 0.99, 10

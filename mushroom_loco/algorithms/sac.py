@@ -36,6 +36,9 @@ from mushroom_loco.algorithms.checkpoint import (
 from mushroom_loco.algorithms.networks import mlp
 from mushroom_loco.utils.memory import check_fits
 
+ABSORBING_VALUES = ("learned", "exact")
+ABSORBING_SAMPLES = 64  # actions drawn at the absorbing state for its entropy term
+
 
 @dataclass(frozen=True)
 class SACConfig:
@@ -60,6 +63,13 @@ class SACConfig:
     target_entropy_per_dim: float = field(
         default=-1.0, metadata={"help": "target entropy per action dimension (−1: SAC's −|A|)"}
     )
+    absorbing_value: str = field(
+        default="learned",
+        metadata={
+            "help": "learned (DAC: the critics bootstrap the absorbing state like any other) or exact: "
+            "its soft value (r_abs − α E log π) / (1 − γ) in closed form (a self-loop of one reward)"
+        },
+    )
 
     def __post_init__(self) -> None:
         if min(self.lr, self.batch_size, self.replay_size, self.tau) <= 0 or self.warmup < 0:
@@ -68,6 +78,10 @@ class SACConfig:
             )
         if self.updates_per_step <= 0 or self.init_temperature <= 0:
             raise ValueError(f"SACConfig needs updates_per_step > 0 and init_temperature > 0: {self}")
+        if self.absorbing_value not in ABSORBING_VALUES:
+            raise ValueError(
+                f"SACConfig.absorbing_value: expected one of {ABSORBING_VALUES}, got {self.absorbing_value!r}"
+            )
 
 
 class TransitionBuffer:
@@ -230,9 +244,7 @@ class SAC(Agent):
         s, a, r, s2, done = (torch.as_tensor(x) for x in (s, a, r, s2, done))
         alpha = self.log_alpha.exp().detach()
         with torch.no_grad():
-            a2, log_p2 = self.actor(s2, generator=self.generator)
-            q2 = torch.min(*(q(torch.cat([s2, a2], -1)).squeeze(-1) for q in self.target_critics))
-            target = r + self.gamma * (1.0 - done) * (q2 - alpha * log_p2)
+            target = r + self.gamma * (1.0 - done) * self._next_values(s2, alpha)
         sa = torch.cat([s, a], -1)
         critic_loss = sum(torch.nn.functional.mse_loss(q(sa).squeeze(-1), target) for q in self.critics)
         self.critic_optimizer.zero_grad()
@@ -260,6 +272,34 @@ class SAC(Agent):
             "entropy": float(-log_p.detach().mean()),
             "reward": float(r.mean()),
         }
+
+    def _next_values(self, s2: torch.Tensor, alpha: torch.Tensor) -> torch.Tensor:
+        """Soft values of the next states: min of the target critics − α log π at a drawn action;
+        with ``absorbing_value="exact"`` the absorbing state's rows get its closed-form value."""
+        a2, log_p2 = self.actor(s2, generator=self.generator)
+        values = (
+            torch.min(*(q(torch.cat([s2, a2], -1)).squeeze(-1) for q in self.target_critics)) - alpha * log_p2
+        )
+        if self.absorbing_state and self.config.absorbing_value == "exact":
+            absorbed = s2[:, -1] > 0.5
+            if bool(absorbed.any()):
+                values = torch.where(absorbed, self.absorbing_soft_value(alpha), values)
+        return values
+
+    def absorbing_soft_value(self, alpha: torch.Tensor) -> torch.Tensor:
+        """(r_abs − α E[log π(·|s_abs)]) / (1 − γ): the absorbing state loops onto itself with one
+        reward whatever the action, so its soft value needs no critic (which sees it rarely and,
+        generalizing from the live states, overrates it: a DACfO A1 run fell on purpose once its
+        critic valued falling above walking)."""
+        absorbing = self.with_indicator(np.zeros((1, self.obs_dim - 1)), 1.0).astype(np.float32)
+        reward = 0.0
+        if self.reward_model is not None:
+            reward = float(
+                np.asarray(self.reward_model(absorbing, np.zeros((1, self.act_dim)), absorbing))[0]
+            )
+        states = torch.as_tensor(np.repeat(absorbing, ABSORBING_SAMPLES, axis=0))
+        _, log_p = self.actor(states, generator=self.generator)
+        return (reward - alpha * log_p.mean()) / (1.0 - self.gamma)
 
     # saving ----------------------------------------------------------------------------------
     def save(self, path: str | Path, full_save: bool = False) -> Path:
