@@ -220,7 +220,7 @@ def test_invalid_tracking_options_raise_clear_errors():
         LocoEnv.make("UnitreeGo2.gaits", tracking=True)
     with pytest.raises(ValueError, match="pass tracking=True"):
         LocoEnv.make("UnitreeGo2.trot", reward_weights="deepmimic")
-    with pytest.raises(ValueError, match="'paper', 'code', 'deepmimic'"):
+    with pytest.raises(ValueError, match="'paper', 'paper_contacts', 'code', 'deepmimic'"):
         LocoEnv.make("UnitreeGo2.trot", reward_weights="deep_mimic")
     with pytest.raises(ValueError, match="bool or TrackingOptions"):
         LocoEnv.make("UnitreeGo2.trot", tracking="yes")
