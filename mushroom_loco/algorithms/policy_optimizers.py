@@ -129,7 +129,7 @@ class CachedFisherTRPO(TRPO):
     The policy's parameters stay put through the conjugate gradient's 25 Fisher-vector products and
     the line search's first one, so each product is one backward pass through that graph instead
     of a forward pass, the KL and two backward passes anew: the same arithmetic on the same values
-    (the thesis's curves replay), in about half the time of a fit's dominant cost.
+    (the thesis's curves replay), in 0.6 of the time of a fit's dominant cost (62 → 38 ms a product).
     """
 
     _kl_gradient = None  # (obs, the flat ∇KL with its graph) during one fit's products

@@ -96,10 +96,8 @@ class TerrainEvaluator:
                 alive, np.maximum(farthest, np.linalg.norm(core.qpos[:, :2] - start, axis=1)), farthest
             )
             fell |= absorbing & alive
-            left = (
-                np.linalg.norm(core.qpos[:, :2] - start, axis=1) >= self.edge_distance
-            )  # at the tile's edge
-            alive &= ~(absorbing | info["timeout"] | left)
+            at_edge = np.linalg.norm(core.qpos[:, :2] - start, axis=1) >= self.edge_distance
+            alive &= ~(absorbing | info["timeout"] | at_edge)
             if not alive.any():
                 break
         agent.deterministic = was_deterministic

@@ -33,7 +33,7 @@ def plot_velocity_sweep(rows: Sequence[dict], path: str | Path) -> Path:
             line = sorted((r for r in of_gait if r["command_yaw"] == yaw), key=lambda r: r["command_vx"])
             vx = [r["command_vx"] for r in line]
             for ax, metric in zip(axes[:, column], ("vel_x_rms", "yaw_rms")):
-                (drawn,) = ax.plot(vx, [r[metric] for r in line], marker="o", label=f"yaw {yaw:+.1f} rad/s")
+                ax.plot(vx, [r[metric] for r in line], marker="o", label=f"yaw {yaw:+.1f} rad/s")
                 fell = [r for r in line if r["fell"]]
                 ax.scatter(
                     [r["command_vx"] for r in fell], [r[metric] for r in fell], marker="x", s=60, color="k"

@@ -185,9 +185,8 @@ class UnitreeGo2(LocoEnv):
         task (str, "trot"): one of ``GO2_TASKS``;
         reward_weights (str, "paper"): "paper" (Table 4), "paper_contacts" (Table 4 and
             ``imitation_foot_contacts``, weight 1, in the imitation group), "code" (the authors'
-            go2_config.py) or
-            "deepmimic" (DeepMimic's imitation terms as the group "imitation", per step, beside
-            the paper's task group; needs ``tracking``);
+            go2_config.py) or "deepmimic" (DeepMimic's imitation terms as the group "imitation",
+            per step, beside the paper's task group; needs ``tracking``);
         randomization (RandomizationRanges | None, APEX_RANDOMIZATION): per-world parameters redrawn
             at every reset; None switches domain randomization off;
         pushes (VelocityPush | bool, True): True: APEX's pushes (every 5 s, ±2.0 m/s xy, ±1.5 rad/s

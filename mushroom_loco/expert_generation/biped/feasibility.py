@@ -25,7 +25,7 @@ from scipy.optimize import nnls
 from mushroom_loco.datasets import TrajectoryDataset
 from mushroom_loco.robots.g1.spec import G1
 
-from .checks import SOLE_GEOMS, derivatives
+from .checks import SOLE_GEOMS, _inverse_model, derivatives
 
 FRICTION = 0.6  # the G1 soles' sliding friction in g1.xml (the floor's 0.8 yields to their priority)
 N_EDGES = 8  # edges of each point's friction pyramid
@@ -60,12 +60,6 @@ def _cone_edges(mu: float, n_edges: int) -> np.ndarray:
     angles = 2 * np.pi * np.arange(n_edges) / n_edges
     edges = np.stack([mu * np.cos(angles), mu * np.sin(angles), np.ones(n_edges)], axis=1)
     return edges / np.linalg.norm(edges, axis=1, keepdims=True)
-
-
-def _inverse_model() -> mujoco.MjModel:
-    model = mujoco.MjModel.from_xml_path(str(G1.mjcf_path))
-    model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
-    return model
 
 
 def _sole_points(model: mujoco.MjModel, data: mujoco.MjData, foot: int) -> list[tuple[np.ndarray, int]]:
