@@ -23,7 +23,7 @@ def load_launcher():
 @pytest.mark.parametrize(
     "grid, n_configs, expected",
     [
-        ("control", 2, ["--env_name UnitreeA1.straight.position", "--sac_absorbing_value exact"]),
+        ("control", 2, ["--env_name UnitreeA1.straight.position", "control___torque"]),
         ("tasks", 3, ["--env_name UnitreeA1.8dir_any_yaw.torque", "task___8dir_any_yaw"]),
         ("absorbing", 2, ["--sac_absorbing_value learned", "absorbing___exact"]),
         ("all", 7, ["grid___control/", "grid___tasks/", "grid___absorbing/"]),

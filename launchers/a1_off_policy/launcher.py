@@ -5,11 +5,12 @@
     python launchers/a1_off_policy/launcher.py --grid all --test        # write scripts, submit nothing
 
 Grids: ``control`` (section 5.1) torque vs position control on the straight task; ``tasks``
-(section 5.3) straight, 8 directions, 8 directions regardless of yaw (torque); ``absorbing`` the
-absorbing state's value learned by the critics (DAC) against its closed form (torque, straight:
-docs/results/thesis_off_policy). Section 5.2's action-based pair (GAIL, VAIL) has no off-policy
-counterpart here: DACfO imitates observations only. Schedule: 50 epochs × 20 k steps (1 M), SAC
-updating every 4 transitions, 10 evaluation episodes per policy; ``--quick`` is a smoke run.
+(section 5.3) straight, 8 directions, 8 directions regardless of yaw (torque); both with DAC's
+learned absorbing value (the configuration that reached R ≥ 980); ``absorbing`` that value against
+its closed form (torque, straight: docs/results/thesis_off_policy). Section 5.2's action-based
+pair (GAIL, VAIL) has no off-policy counterpart here: DACfO imitates observations only.
+Schedule: 50 epochs × 20 k steps (1 M), SAC updating every 4 transitions, 10 evaluation episodes
+per policy; ``--quick`` is a smoke run.
 """
 
 from __future__ import annotations
@@ -46,16 +47,15 @@ QUICK = dict(
     expert_noise_seeds=1,
     checkpoint_every=1,
 )
-EXACT = dict(sac_absorbing_value="exact")  # the absorbing state's closed-form value (the collapse's fix)
 
 GRIDS: Registry[list[dict]] = Registry("grid")
 GRIDS.register(
     "control",
-    [dict(control__=c, env_name=f"UnitreeA1.straight.{c}", **EXACT) for c in ("torque", "position")],
+    [dict(control__=c, env_name=f"UnitreeA1.straight.{c}") for c in ("torque", "position")],
 )
 GRIDS.register(
     "tasks",
-    [dict(task__=t, env_name=f"UnitreeA1.{t}.torque", **EXACT) for t in ("straight", "8dir", "8dir_any_yaw")],
+    [dict(task__=t, env_name=f"UnitreeA1.{t}.torque") for t in ("straight", "8dir", "8dir_any_yaw")],
 )
 GRIDS.register(
     "absorbing",
