@@ -52,6 +52,7 @@ __all__ = [
     "HYPER_PARAMETERS",
     "ImitationTrainer",
     "experiment",
+    "imitation_env",
     "read_last_metrics",
     "read_metrics",
 ]
@@ -224,7 +225,7 @@ def build_trainer(
     observations, and the epoch's step counts ``steps`` (per epoch, per fit, evaluation episodes)."""
     dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
     env_options = {"foot_forces": True} if foot_forces else {}
-    env = _make_env(env_name, dataset, n_envs, batched, seed, {**env_options, **(physics or {})})
+    env = imitation_env(env_name, dataset, n_envs, batched, seed, {**env_options, **(physics or {})})
     # a fit holds its n_steps_per_fit transitions (s, a, r, s', flags) as float64 arrays, ~2x for copies
     obs_dim, act_dim = env.info.observation_space.shape[0], env.info.action_space.shape[0]
     check_fits("transitions of a fit", steps[1], 16 * (2 * obs_dim + act_dim + 4), name="n_steps_per_fit")
@@ -247,8 +248,9 @@ def build_trainer(
     return ImitationTrainer(agent, env, core, *steps, expert_touchdowns=expert_cadence(dataset))
 
 
-def _make_env(env_name: str, dataset, n_envs: int, batched: bool, seed: int, options: dict):
-    """One ``LocoEnv`` for mushroom-rl's ``Core``, or N batched worlds for ``VectorCore``."""
+def imitation_env(env_name: str, dataset, n_envs: int, batched: bool, seed: int, options: dict):
+    """One ``LocoEnv`` for mushroom-rl's ``Core``, or N batched worlds for ``VectorCore`` (the
+    thesis's envs for the on- and the off-policy imitation experiments)."""
     if batched:
         return BatchedLocoEnv(env_name, n_envs, seed=seed, dataset=dataset, **options)
     return LocoEnv.make(env_name, dataset=dataset, seed=seed, **options)

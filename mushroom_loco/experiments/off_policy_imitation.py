@@ -20,8 +20,6 @@ from mushroom_loco.algorithms.dac import DAC_DISCRIMINATOR, DACfO
 from mushroom_loco.algorithms.demonstrations import Demonstrations
 from mushroom_loco.algorithms.sac import SACConfig
 from mushroom_loco.algorithms.vector_core import VectorCore
-from mushroom_loco.environments import LocoEnv
-from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.experiments.common.demonstrations import demonstrations_for
 from mushroom_loco.experiments.common.options import HyperParameters
 from mushroom_loco.experiments.common.study import physics_options, run_study
@@ -31,7 +29,7 @@ from mushroom_loco.experiments.common.trainers import (
     expert_cadence,
     imitation_log_line,
 )
-from mushroom_loco.experiments.imitation import BEST_METRICS
+from mushroom_loco.experiments.imitation import BEST_METRICS, imitation_env
 
 __all__ = ["HYPER_PARAMETERS", "OffPolicyTrainer", "experiment"]
 
@@ -132,11 +130,7 @@ def _build_trainer(
     physics: dict | None = None,
 ) -> OffPolicyTrainer:
     dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
-    options = physics or {}
-    if n_envs > 1:
-        env = BatchedLocoEnv(env_name, n_envs, seed=seed, dataset=dataset, **options)
-    else:
-        env = LocoEnv.make(env_name, dataset=dataset, seed=seed, **options)
+    env = imitation_env(env_name, dataset, n_envs, n_envs > 1, seed, physics or {})
     demos = Demonstrations.from_trajectories(
         dataset, lambda qpos, qvel, goal: env.obs_from_state(qpos, qvel, goal, group="policy")
     )

@@ -24,6 +24,7 @@ import numpy as np
 from mushroom_loco.datasets import TrajectoryDataset
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
 from mushroom_loco.environments.motion.multi_gait import MultiGaitReference
+from mushroom_loco.environments.motion.reference import clip_foot_contacts
 from mushroom_loco.evaluation.footfalls import (  # noqa: F401 (re-exported: their old home)
     PAIR_KINDS,
     GaitStatistics,
@@ -144,8 +145,7 @@ def reference_contacts(clip: TrajectoryDataset, margin: float = 0.01) -> np.ndar
     robot = get_robot(clip.robot)
     model = mujoco.MjModel.from_xml_path(str(robot.mjcf_path))
     view = StateView(StateLayout.from_model(model, robot), robot, model, clip.qpos, clip.qvel)
-    radius = robot.legs.foot_radius if robot.legs is not None else 0.0
-    return view.site_positions(robot.feet)[..., 2] < radius + margin
+    return clip_foot_contacts(clip, view, robot, margin)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -29,6 +29,18 @@ REWARD_FRAMES = ("next", "prior")
 CONTACT_MARGIN = 0.01  # m above the foot radius within which a clip's foot counts as on the ground
 
 
+def clip_foot_contacts(
+    clip: TrajectoryDataset, view: StateView, robot, margin: float = CONTACT_MARGIN
+) -> np.ndarray:
+    """(T, n_feet) a clip's foot contacts: its ``contacts`` field, else a foot whose site (FK of the
+    clip's qpos in ``view``) is below the foot radius + ``margin`` (the APEX clips' feet_pos are the
+    retargeting's IK targets, off the joints' FK; the FK feet are what the imitation terms compare)."""
+    if clip.contacts is not None:
+        return np.asarray(clip.contacts, dtype=bool)
+    radius = robot.legs.foot_radius if robot.legs is not None else 0.0
+    return view.site_positions(robot.feet)[..., 2] < radius + margin
+
+
 class ReferenceMotion(Hook):
     """One clip (a ``TrajectoryDataset`` of the env's robot, at the env's control rate).
 
@@ -72,19 +84,11 @@ class ReferenceMotion(Hook):
         self.feet_heading = view.to_heading(view.site_positions(worlds.robot.feet) - base[:, None, :])
         self.base_quat = self.clip.qpos[:, layout.base_quat]
         self.base_height = base[:, 2].copy()
-        self.foot_contacts = self._clip_contacts(view, worlds.robot)
+        self.foot_contacts = clip_foot_contacts(self.clip, view, worlds.robot)
         self.frame = np.zeros(worlds.n_worlds, dtype=int)
         self._previous_frame = np.zeros(worlds.n_worlds, dtype=int)
         self._control = worlds.control if hasattr(worlds.control, "prior_targets") else None
         self._xy = layout.base_pos[:2]
-
-    def _clip_contacts(self, view: StateView, robot) -> np.ndarray:
-        """(T, n_feet) the clip's foot contacts: its ``contacts`` field, else a foot whose site (FK of
-        qpos) is below the foot radius + ``CONTACT_MARGIN`` (the clips' feet_pos are IK targets)."""
-        if self.clip.contacts is not None:
-            return np.asarray(self.clip.contacts, dtype=bool)
-        radius = robot.legs.foot_radius if robot.legs is not None else 0.0
-        return view.site_positions(robot.feet)[..., 2] < radius + CONTACT_MARGIN
 
     def on_reset(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
         given = getattr(worlds, "given_start", None)
