@@ -183,3 +183,33 @@ def test_bad_options_raise(clip):
         UnitreeG1(clip=go2_like)
     with pytest.raises(ValueError, match="tracking"):
         UnitreeG1(clip=clip, tracking="yes")
+
+
+def test_deepmimic_reward_is_one_on_the_reference_and_needs_tracking(clip):
+    from mushroom_loco.environments.mdp.rewards import RewardContext
+    from mushroom_loco.environments.motion.tracking import DEEPMIMIC_REWARDS
+
+    batched = BatchedLocoEnv(
+        "UnitreeG1.walk", 2, seed=3, clip=clip, tracking=True, reward_weights="deepmimic"
+    )
+    core = batched.core
+    assert core.reward.groups == {"imitation": DEEPMIMIC_REWARDS}
+    batched.reset()
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        _, reward, _, info = batched.step(rng.uniform(-0.3, 0.3, (2, batched.info.action_space.shape[0])))
+    np.testing.assert_allclose(info["reward_group_imitation"], reward)
+    assert np.all((reward > 0.0) & (reward < 1.0))  # a random policy is off its reference
+    qpos, qvel = core.hook_state["reference_tracking"].state()
+    core.datas[0].qpos[:], core.datas[0].qvel[:] = qpos[0], qvel[0]
+    core.refresh(np.arange(1))
+    ctx = RewardContext(core.view(), np.zeros(2, bool), None, None, None, core.dt, np.ones(2, bool))
+    for name in DEEPMIMIC_REWARDS:
+        value = core.reward.terms[name](ctx)
+        assert value[0] == pytest.approx(1.0, abs=1e-9) and value[1] < value[0] - 1e-6, name
+    with pytest.raises(ValueError, match="tracking=True"):
+        UnitreeG1(clip=clip, reward_weights="deepmimic")
+    with pytest.raises(ValueError, match="tracking=True"):
+        UnitreeG1("steering", tracking=True, reward_weights="deepmimic")
+    with pytest.raises(ValueError, match="reward_weights"):
+        UnitreeG1(clip=clip, tracking=True, reward_weights="paper")

@@ -78,6 +78,15 @@ def test_amp_and_steering_runs(tmp_path, clip_path, env_name, method):
         assert 0.0 < rows[0]["mean_reward_task"] <= 1.0  # 0.7 r_vel + 0.3 r_face per step
 
 
+def test_deepmimic_tracking_policy_learns_from_the_env_reward_alone(tmp_path, clip_path):
+    experiment(method="deepmimic", clip=clip_path, results_dir=str(tmp_path), **TINY)
+    rows = read_metrics(tmp_path / "0")
+    assert len(rows) == 2 and "disc_loss" not in rows[0] and "style_reward" not in rows[0]
+    assert all(0.0 < row["mean_reward_imitation"] < 1.0 for row in rows)  # DeepMimic's terms sum to 1
+    config = json.loads((tmp_path / "0" / "config.json").read_text())
+    assert config.get("discriminator") is None
+
+
 def test_bad_options_are_refused_before_anything_runs(tmp_path, clip_path):
     with pytest.raises(ValueError, match="MAP method"):
         experiment(method="gail", clip=clip_path, results_dir=str(tmp_path), **TINY)

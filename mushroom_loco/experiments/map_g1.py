@@ -40,6 +40,11 @@ METHODS.register(
         prior=False, multi_critic=False, adversarial="ADD", features="disc_diff", n_frames=1, tracking=True
     ),
 )
+# DeepMimic's tracking policy: the env's imitation reward, no discriminator; it tests whether a clip can
+# be walked at all before the adversarial runs are spent on it (issue 29)
+METHODS.register(
+    "deepmimic", Method(prior=False, multi_critic=False, tracking=True, reward_weights="deepmimic")
+)
 BEST_METRICS = {"episode_length": "max", "body_pos_error": "min", "pose_error": "min"}
 RESUMABLE_KEYS = ("checkpoint_every", "torch_threads", "results_dir")
 # MAP section 4: [1024, 512] ReLU networks, lr 1e-4, γ 0.99, λ 0.95, clip 0.2, 5 epochs; the lr starts
@@ -78,6 +83,8 @@ class MapTrainer(OnPolicyTrainer):
 def env_options(method: Method, forces: str, force_mode: str, curriculum) -> dict:
     """What a method's G1 env needs: ADD's tracking, and the training wrist forces."""
     options = {"tracking": True} if method.tracking else {}
+    if method.reward_weights is not None:
+        options["reward_weights"] = method.reward_weights
     if forces != "none":
         options.update(forces=forces, force_mode=force_mode, force_curriculum=curriculum)
     return options
@@ -148,7 +155,7 @@ def experiment(
 
     Args:
         env_name: UnitreeG1.walk | walk_swing | steering;
-        method: amp | add (``METHODS``);
+        method: amp | add | deepmimic (``METHODS``; deepmimic: a tracking policy on DeepMimic's reward);
         clip: the reference instead of the task's: a clip name of ``robots.g1.reference`` or a G1
             dataset ``.npz`` (e.g. an imported LAFAN1 walk); "" keeps the task's;
         forces: none | down30 | down100 | multi (``wrist_forces.CONFIGURATIONS``: 30 N down, 100 N
@@ -210,12 +217,15 @@ def experiment(
         )
         agent = BatchedPPO(env.info, config, critic_obs_dim=env.observations["critic"].dim, seed=seed)
         # per control step: MAP's rewards are not per second
-        style = style_reward(chosen, disc_config, env, seed, weight=1.0)
-        groups = ("task", "style") if steering else ("style",)
+        if disc_config is None:  # DeepMimic: the env's imitation group is the whole reward
+            style, groups = None, ("imitation",)
+        else:
+            style = style_reward(chosen, disc_config, env, seed, weight=1.0)
+            groups = ("task", "style") if steering else ("style",)
         runner = OnPolicyRunner(env, agent, n_steps_per_env, reward_groups=groups, style=style)
         return MapTrainer(runner, MapEvaluator(eval_env, n_eval_steps), n_iterations_per_epoch)
 
-    record = {**hyper, "labels": labels, "discriminator": disc_config.to_dict()}
+    record = {**hyper, "labels": labels, "discriminator": disc_config and disc_config.to_dict()}
     result = run_study(arguments, record, BEST_METRICS, build, log=_log, resumable_keys=RESUMABLE_KEYS)
     run_dir = Path(results_dir) / str(seed)
     _test_forces(run_dir, env_name, env_kwargs, n_eval_envs, n_eval_steps, seed, physics_threads)
@@ -235,10 +245,16 @@ def _test_forces(run_dir: Path, env_name, env_kwargs, n_envs, n_steps, seed, phy
         Path(tmp).write_text(json.dumps(results, indent=1))
 
 
+def _reward_of(row: dict) -> str:
+    if "style_reward" in row:
+        return f"style {row['style_reward']:.3f}"
+    return f"imitation {row.get('mean_reward_imitation', float('nan')):.3f}"
+
+
 def _log(row: dict) -> str:
     return (
         f"length {row['episode_length']:.2f} s, body err {row['body_pos_error']:.3f} m, "
-        f"pose err {row['pose_error']:.3f} rad, style {row.get('style_reward', float('nan')):.3f}, "
+        f"pose err {row['pose_error']:.3f} rad, {_reward_of(row)}, "
         f"{row['env_steps']} steps, {row['wall_time']:.0f} s"
     )
 

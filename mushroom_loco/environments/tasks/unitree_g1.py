@@ -50,6 +50,7 @@ from mushroom_loco.environments.motion.tracking import (
     PoseErrorTermination,
     ReferenceTracking,
     TrackingOptions,
+    deepmimic_reward_groups,
 )
 from mushroom_loco.environments.tasks import humanoid_observation  # noqa: F401  (registers the terms)
 from mushroom_loco.environments.tasks.steering import MIMICKIT_WEIGHTS, SteeringCommand
@@ -168,6 +169,11 @@ class UnitreeG1(LocoEnv):
             pelvis; the critic observes the ``height_scan``). Not with ``tracking``: the reference's
             root positions are flat-ground ones;
         terrain_curriculum (bool, True): move the worlds' tiles by the distance they walk;
+        reward_weights (str | None, None): "deepmimic": DeepMimic's imitation reward (pose, joint
+            velocity, feet, root, root velocity against the tracked reference) as the group
+            "imitation" — a tracking policy that shows whether a clip can be walked at all (needs
+            ``tracking``; not for steering, whose reference does not steer); None: no env reward
+            on the walk tasks (the style reward is the runner's);
         **settings: ``WorldPieces`` fields (timestep, n_substeps, horizon, ...).
 
     Task parts: ``task``, ``reference`` (the clip's ``ReferenceMotion``), ``tracking`` (its
@@ -194,9 +200,11 @@ class UnitreeG1(LocoEnv):
         pd_law: str = "actuator",
         terrain=None,
         terrain_curriculum: bool = True,
+        reward_weights: str | None = None,
         **settings,
     ) -> WorldPieces:
         g1_task = G1_TASKS.get(task)
+        cls._check_reward_weights(reward_weights, tracking, g1_task)
         reference_clip = load_clip(clip if clip is not None else g1_task.clip)
         reference_clip = cls._at_policy_rate(reference_clip)
         robot = robot_for_clip(reference_clip)
@@ -224,6 +232,8 @@ class UnitreeG1(LocoEnv):
             goal = DirectionSpeedGoal(max_speed=2.0)
         else:
             goal = VelocityCommand()
+            if reward_weights == "deepmimic":
+                reward = Reward(groups=deepmimic_reward_groups())
         wrist_forces = cls._forces(forces, force_mode, force_curriculum)
         if wrist_forces is not None:
             hooks.append(wrist_forces)
@@ -261,6 +271,16 @@ class UnitreeG1(LocoEnv):
             },
         )
         return pieces.with_options(**settings)
+
+    @staticmethod
+    def _check_reward_weights(reward_weights, tracking, g1_task: G1Task) -> None:
+        if reward_weights not in (None, "deepmimic"):
+            raise ValueError(f"UnitreeG1 reward_weights must be None or 'deepmimic', got {reward_weights!r}")
+        if reward_weights == "deepmimic" and (tracking is False or g1_task.steering):
+            raise ValueError(
+                "reward_weights='deepmimic' compares the robot with its tracked reference: it needs "
+                "tracking=True and a walk task (the steering reference does not steer)"
+            )
 
     @staticmethod
     def _at_policy_rate(clip):
