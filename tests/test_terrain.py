@@ -215,7 +215,7 @@ def test_a_world_that_reaches_its_tiles_edge_ends_its_episode_there():
 
         def draw_action(self, obs):
             env.core.qvel[:, 0] = 2.0
-            for i, data in enumerate(env.core.datas):
+            for data in env.core.datas:
                 data.qvel[0] = 2.0
             return np.zeros((len(obs), 12))
 
