@@ -146,7 +146,9 @@ def test_the_paper_schedule_has_maps_sizes_and_curriculum(tmp_path):
         ("forces", 6, ["method___amp/forces___down100", "--forces multi", "--force_start 150"]),
         ("baseline", 2, ["method___add/forces___none", "--env_name UnitreeG1.walk"]),
         ("steering", 1, ["--env_name UnitreeG1.steering", "--method add"]),
-        ("all", 9, ["grid___forces/", "grid___baseline/", "grid___steering/"]),
+        ("tracking", 7, ["method___deepmimic/clip___walk_0.5 ", "--ppo_schedule fixed --ppo_lr 0.0003"]),
+        ("lr", 5, ["lr___adaptive_kl0.05 ", "--ppo_desired_kl 0.05 --ppo_min_lr 0.0001", "--n_epochs 8 "]),
+        ("all", 21, ["grid___forces/", "grid___baseline/", "grid___steering/", "grid___tracking/"]),
     ],
 )
 def test_launcher_writes_a_slurm_script_per_run_and_seed(tmp_path, capsys, grid, n_configs, expected):
@@ -157,6 +159,7 @@ def test_launcher_writes_a_slurm_script_per_run_and_seed(tmp_path, capsys, grid,
     assert len(scripts) == n_configs * 5 and printed.count("sbatch ") == n_configs * 5
     text = "\n".join(script.read_text() for script in scripts)
     assert "mushroom_loco/experiments/map_g1.py" in text
-    assert "--n_epochs 40 --n_iterations_per_epoch 25 --n_envs 64 --n_steps_per_env 32" in text
+    if grid != "lr":
+        assert "--n_epochs 40 --n_iterations_per_epoch 25 --n_envs 64 --n_steps_per_env 32" in text
     for fragment in expected:
         assert fragment in text

@@ -9,7 +9,9 @@
 Grids: ``forces`` {AMP, ADD} × the training force configurations {30 N down, 100 N down,
 [10, 10, 30] N} (MAP's Table 1), constant per episode, ramped by MAP's curriculum; ``baseline``
 {AMP, ADD} without forces (section 5.1's baseline); ``steering`` ADD on the steering task
-(section 3.4); ``all`` the three.
+(section 3.4); ``tracking`` a DeepMimic tracking policy on every shipped clip (can the reference be
+walked at all?); ``lr`` ADD without forces under five learning-rate schedules for the [1024, 512]
+nets (8 epochs × 16 iterations each: the comparison of docs/results/map_g1); ``all`` every grid.
 
 Schedule: our CPU budget, not the paper's 20 k iterations × 4096 worlds: 40 epochs × 25 PPO
 iterations × 64 worlds × 32 steps (2.0 M samples per run; 1000 iterations), the curriculum
@@ -37,6 +39,7 @@ if not __package__:  # run as a file: make the repository's ``launchers`` packag
 from launchers.common import Study  # noqa: E402
 from launchers.common import build_launcher as build_study_launcher  # noqa: E402
 from launchers.common import main as study_main  # noqa: E402
+from mushroom_loco.environments.motion.g1_clips import clip_names  # noqa: E402
 from mushroom_loco.registry import Registry  # noqa: E402
 
 EXPERIMENT_MODULE = "mushroom_loco.experiments.map_g1"
@@ -75,6 +78,30 @@ GRIDS.register(
     "steering", [dict(method__="add", forces__="none", task__="steering", env_name="UnitreeG1.steering")]
 )
 
+# the tracking policy learns at a fixed 3e-4 (the ``lr`` grid: the KL-adaptive schedule sinks to its floor)
+TRACKING_LR = dict(ppo_schedule="fixed", ppo_lr=3e-4)
+GRIDS.register(
+    "tracking",
+    [
+        dict(method__="deepmimic", clip__=clip, forces="none", env_name="UnitreeG1.walk", **TRACKING_LR)
+        for clip in clip_names()
+    ],
+)
+LR_SCHEDULES = {
+    "adaptive1e-4": dict(ppo_lr=1e-4),  # MAP's start under rsl_rl's schedule (desired KL 0.01)
+    "fixed1e-4": dict(ppo_schedule="fixed", ppo_lr=1e-4),
+    "fixed3e-4": dict(ppo_schedule="fixed", ppo_lr=3e-4),
+    "fixed1e-3": dict(ppo_schedule="fixed", ppo_lr=1e-3),
+    "adaptive_kl0.05": dict(ppo_lr=3e-4, ppo_desired_kl=0.05, ppo_min_lr=1e-4),
+}
+GRIDS.register(
+    "lr",
+    [
+        dict(method__="add", lr__=name, forces="none", env_name="UnitreeG1.walk", **schedule)
+        for name, schedule in LR_SCHEDULES.items()
+    ],
+)
+
 STUDY = Study(
     name="map_g1",
     module=EXPERIMENT_MODULE,
@@ -86,6 +113,7 @@ STUDY = Study(
     memory_per_core=4000,
     hours=6,
     paper=PAPER,
+    full_by_grid={"lr": dict(n_epochs=8, n_iterations_per_epoch=16)},
 )
 
 grid = STUDY.grid
