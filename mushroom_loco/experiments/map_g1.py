@@ -46,7 +46,9 @@ METHODS.register(
     "deepmimic", Method(prior=False, multi_critic=False, tracking=True, reward_weights="deepmimic")
 )
 BEST_METRICS = {"episode_length": "max", "body_pos_error": "min", "pose_error": "min"}
-RESUMABLE_KEYS = ("checkpoint_every", "torch_threads", "results_dir")
+# nothing in a MAP run depends on its total length (the force curriculum counts iterations): a run
+# may be extended by rerunning it with more epochs (delete its "done" file first)
+RESUMABLE_KEYS = ("n_epochs", "checkpoint_every", "torch_threads", "results_dir")
 # MAP section 4: [1024, 512] ReLU networks, lr 1e-4, γ 0.99, λ 0.95, clip 0.2, 5 epochs; the lr starts
 # at 1e-4 under the KL-adaptive schedule (our budgets are ~1000× smaller than the paper's)
 MAP_PPO = PPOConfig(
