@@ -235,11 +235,11 @@ def experiment(
 
 
 def _test_forces(run_dir: Path, env_name, env_kwargs, n_envs, n_steps, seed, physics_threads) -> None:
-    """The best agent under ``TEST_FORCES`` into test_forces.json (once per finished run)."""
+    """The best agent under ``TEST_FORCES`` into test_forces.json (once per best agent)."""
     out = run_dir / "test_forces.json"
     best = run_dir / "agent_best.pt"
-    if out.exists() or not best.exists():
-        return
+    if not best.exists() or (out.exists() and out.stat().st_mtime >= best.stat().st_mtime):
+        return  # none yet, or done for this best agent (an extended run may have found a new one)
     agent = BatchedPPO.load(best)
     seed = seed + 200_000  # fresh worlds, not the training or per-epoch evaluation ones
     results = evaluate_conditions(agent, env_name, env_kwargs, n_envs, n_steps, seed, physics_threads)
