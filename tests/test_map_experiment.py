@@ -87,6 +87,24 @@ def test_deepmimic_tracking_policy_learns_from_the_env_reward_alone(tmp_path, cl
     assert config.get("discriminator") is None
 
 
+def test_a_run_checkpointed_before_n_epochs_became_resumable_is_extended(
+    tmp_path, clip_path, monkeypatch, capsys
+):
+    import mushroom_loco.experiments.map_g1 as map_g1
+
+    run = dict(TINY, method="amp", clip=clip_path, results_dir=str(tmp_path), checkpoint_every=1)
+    monkeypatch.setattr(map_g1, "RESUMABLE_KEYS", ("checkpoint_every", "torch_threads", "results_dir"))
+    experiment(**run)  # 2 epochs, its checkpoints tied to a configuration that includes n_epochs
+    monkeypatch.undo()
+    (tmp_path / "0" / "done").unlink()
+    capsys.readouterr()
+    experiment(**{**run, "n_epochs": 3})
+    assert "resuming" in capsys.readouterr().out
+    assert [row["epoch"] for row in read_metrics(tmp_path / "0")] == [1, 2, 3]
+    with pytest.raises(ValueError, match="another configuration"):
+        experiment(**{**run, "n_epochs": 4, "n_envs": 2})
+
+
 def test_bad_options_are_refused_before_anything_runs(tmp_path, clip_path):
     with pytest.raises(ValueError, match="MAP method"):
         experiment(method="gail", clip=clip_path, results_dir=str(tmp_path), **TINY)

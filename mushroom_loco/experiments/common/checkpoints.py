@@ -15,6 +15,7 @@ from __future__ import annotations
 import hashlib
 import json
 import pickle
+from collections.abc import Sequence
 from pathlib import Path
 
 from mushroom_loco.utils.files import atomic_path, write_bytes_atomically
@@ -95,12 +96,17 @@ def write_checkpoint(run_dir: Path, epoch: int, identity: dict, snapshot: dict, 
             path.unlink(missing_ok=True)
 
 
-def load_checkpoint(run_dir: Path, identity: dict) -> tuple[dict | None, list[str]]:
+def load_checkpoint(
+    run_dir: Path, identity: dict, also: Sequence[dict] = ()
+) -> tuple[dict | None, list[str]]:
     """(the newest intact snapshot or None, what was wrong with the checkpoints passed over).
-    Raises ``CheckpointDamaged`` when the manifest names checkpoints and none is intact."""
+    ``also``: identities the run had before (accepted beside ``identity``). Raises
+    ``CheckpointDamaged`` when the manifest names checkpoints and none is intact."""
     manifest = read_manifest(run_dir)
     if manifest is None:
         return None, []
+    if any(all(manifest.get(k) == v for k, v in earlier.items()) for earlier in also):
+        identity = {}
     for key, value in identity.items():
         if manifest.get(key) != value:
             raise CheckpointDamaged(

@@ -90,6 +90,7 @@ class ExperimentRunner:
         self.best_metric, self.best_mode = best_metric, best_mode
         self.resumable_keys = resumable_keys
         check_same_configuration(self.run_dir, config, resumable_keys)
+        self._stored_config = read_json(self.run_dir / "config.json")  # before ``prepare`` rewrites it
 
     @property
     def done(self) -> bool:
@@ -138,13 +139,23 @@ class ExperimentRunner:
     @property
     def identity(self) -> dict:
         """What ties a checkpoint to this run: the configuration (less what a rerun may change)."""
-        fixed = {k: v for k, v in self.config.items() if k not in self.resumable_keys}
-        return {"config_sha256": text_sha256(json.dumps(fixed, sort_keys=True, default=str))}
+        return _identity(self.config, self.resumable_keys)
+
+    def earlier_identities(self) -> list[dict]:
+        """Identities this run's checkpoints had while one of today's resumable keys was not yet
+        one (e.g. a study that made ``n_epochs`` resumable later): from the stored configuration,
+        so a run written before still resumes — with the stored values of the keys, not the rerun's."""
+        if self._stored_config is None:
+            return []
+        return [
+            _identity(self._stored_config, tuple(k for k in self.resumable_keys if k != key))
+            for key in self.resumable_keys
+        ]
 
     def resume(self):
         """The trainer of the last intact checkpoint, with the global generators as they were then,
         or None; a damaged newest checkpoint falls back to the previous one (said on stdout)."""
-        snapshot, passed_over = load_checkpoint(self.run_dir, self.identity)
+        snapshot, passed_over = load_checkpoint(self.run_dir, self.identity, self.earlier_identities())
         if snapshot is not None:
             for reason in passed_over:
                 print(f"passing over a damaged checkpoint: {reason}")
@@ -270,6 +281,11 @@ def check_counts(**counts: int) -> None:
             f"these counts are beyond any run ({COUNT_LIMIT:.0e} at most: at a million steps a second "
             f"that is ~3 hours per epoch): {huge}"
         )
+
+
+def _identity(config: dict, resumable_keys: tuple[str, ...]) -> dict:
+    fixed = {k: v for k, v in config.items() if k not in resumable_keys}
+    return {"config_sha256": text_sha256(json.dumps(fixed, sort_keys=True, default=str))}
 
 
 def check_same_configuration(run_dir: Path, config: dict, resumable_keys=RESUMABLE_KEYS) -> None:
