@@ -299,14 +299,14 @@ class BatchedPPO(Agent):
         for idx in storage.minibatches(cfg.n_minibatches, cfg.n_epochs, self.generator):
             dist = self.model.distribution(obs[idx])
             mean, std = dist.mean, dist.stddev
+            with torch.no_grad():  # KL(π_old ‖ π) of diagonal Gaussians, summed over action dims
+                old_std, old_mean = old_stds[idx], old_means[idx]
+                # KL = Σ log(σ/σ_old) + (σ_old² + (μ_old − μ)²) / (2σ²) − 1/2
+                kl_terms = torch.log(std / old_std) + (old_std**2 + (old_mean - mean) ** 2) / (2 * std**2)
+                kl = (kl_terms - 0.5).sum(-1).mean().item()
             if cfg.schedule == "adaptive":
-                with torch.no_grad():  # KL(π_old ‖ π) of diagonal Gaussians, summed over action dims
-                    old_std, old_mean = old_stds[idx], old_means[idx]
-                    # KL = Σ log(σ/σ_old) + (σ_old² + (μ_old − μ)²) / (2σ²) − 1/2
-                    kl_terms = torch.log(std / old_std) + (old_std**2 + (old_mean - mean) ** 2) / (2 * std**2)
-                    kl = (kl_terms - 0.5).sum(-1).mean().item()
                 self._adapt_lr(kl)
-                sums["kl"] += kl
+            sums["kl"] += kl  # logged under both schedules: what a fixed lr does to the policy per update
             log_probs = dist.log_prob(actions[idx]).sum(-1)
             entropy = dist.entropy().sum(-1).mean()
             ratio = torch.exp(log_probs - old_log_probs[idx])  # π(a|s) / π_old(a|s)
@@ -335,8 +335,6 @@ class BatchedPPO(Agent):
         storage.clear()
         self.n_updates += 1
         log = {name: value / n_batches for name, value in sums.items()}
-        if cfg.schedule != "adaptive":
-            del log["kl"]
         log.update(lr=self.lr, action_std=float(self.model.log_std.detach().exp().mean()))
         return log
 
