@@ -16,6 +16,7 @@ from killing import kill_after_checkpoint, metric_cells
 
 from mushroom_loco.datasets import save_dataset
 from mushroom_loco.environments.tasks.wrist_forces import ForceCurriculum
+from mushroom_loco.experiments.common.checkpoints import CheckpointDamaged
 from mushroom_loco.experiments.common.runner import read_metrics
 from mushroom_loco.experiments.map_g1 import TEST_FORCES, experiment
 
@@ -98,6 +99,16 @@ def test_a_run_checkpointed_before_n_epochs_became_resumable_is_extended(
     monkeypatch.undo()
     (tmp_path / "0" / "done").unlink()
     capsys.readouterr()
+    from mushroom_loco.experiments.common.runner import ExperimentRunner
+
+    def damaged(self):
+        raise CheckpointDamaged("damaged")
+
+    monkeypatch.setattr(ExperimentRunner, "resume", damaged)  # a resume that fails
+    with pytest.raises(CheckpointDamaged):
+        experiment(**{**run, "n_epochs": 3})
+    assert json.loads((tmp_path / "0" / "config.json").read_text())["n_epochs"] == 2  # untouched
+    monkeypatch.undo()
     experiment(**{**run, "n_epochs": 3})
     assert "resuming" in capsys.readouterr().out
     assert [row["epoch"] for row in read_metrics(tmp_path / "0")] == [1, 2, 3]

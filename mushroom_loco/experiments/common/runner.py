@@ -111,19 +111,23 @@ class ExperimentRunner:
         self.prepare()
         torch.set_num_threads(torch_threads)
         trainer = self.resume()
+        # only now: a resume that fails must leave the stored configuration as the checkpoints know it
+        write_json(self.run_dir / "config.json", self.config)
         if trainer is None:
             torch.manual_seed(seed)
             np.random.seed(seed)
         return trainer
 
     def prepare(self) -> None:
-        """Create the folder and write ``config.json`` (after the checks, before any work); remove
-        the temporary files a killed write left (``.<name>.tmp<pid>.<suffix>``)."""
+        """Create the folder and, for a fresh run, write ``config.json`` (after the checks, before any
+        work; a resumed run's is rewritten once its checkpoint has loaded); remove the temporary files
+        a killed write left (``.<name>.tmp<pid>.<suffix>``)."""
         self.run_dir.mkdir(parents=True, exist_ok=True)
         for stale in self.run_dir.glob(".*.tmp*"):
             if stale.is_file():
                 stale.unlink(missing_ok=True)
-        write_json(self.run_dir / "config.json", self.config)
+        if self._stored_config is None:
+            write_json(self.run_dir / "config.json", self.config)
 
     def discard_fresh(self) -> None:
         """Undo ``prepare`` of a run that never trained (its trainer could not be built): a
