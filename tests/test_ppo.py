@@ -198,6 +198,20 @@ def test_ppo_learns_to_bring_point_masses_to_the_origin():
     assert trained_score > -0.15
 
 
+def test_a_fixed_std_stays_while_the_policy_learns_and_survives_save_load(tmp_path):
+    env = PointMasses(8, seed=0)
+    agent = BatchedPPO(env.info, PPOConfig(**{**TINY, "learn_std": False, "init_std": 0.3}), seed=0)
+    before = [p.detach().clone() for p in agent.model.actor.parameters()]
+    logs = OnPolicyRunner(env, agent, n_steps_per_env=20).learn(3)
+    assert all(log["action_std"] == pytest.approx(0.3) for log in logs)
+    assert any(not torch.equal(a, b) for a, b in zip(before, agent.model.actor.parameters()))
+    learned = BatchedPPO(env.info, PPOConfig(**TINY), seed=0)
+    OnPolicyRunner(PointMasses(8, seed=0), learned, n_steps_per_env=20).learn(3)
+    assert float(learned.model.log_std.detach().exp().mean()) != pytest.approx(1.0)  # the default learns it
+    loaded = BatchedPPO.load(agent.save(tmp_path / "fixed.pt"))
+    assert not loaded.model.log_std.requires_grad and loaded.config.learn_std is False
+
+
 # (e) saving ------------------------------------------------------------------------------------
 def trained(seed: int = 0, n_iterations: int = 2) -> tuple[BatchedPPO, PointMasses]:
     env = PointMasses(8, seed=seed)

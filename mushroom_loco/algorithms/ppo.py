@@ -85,6 +85,10 @@ class PPOConfig:
     init_std: float = field(
         default=1.0, metadata={"help": "initial std of the state-independent, learned Gaussian log-std"}
     )
+    learn_std: bool = field(
+        default=True,
+        metadata={"help": "learn the log-std; False keeps init_std (MimicKit's fixed std, DeepMimic's)"},
+    )
     reward_group_weights: tuple[float, ...] = field(
         default=(1.0,), metadata={"help": "one per reward group / critic (APEX: (0.5, 0.5))"}
     )
@@ -143,7 +147,9 @@ class ActorCritic(nn.Module):
         self.critics = nn.ModuleList(
             mlp(critic_obs_dim, 1, config.critic_hidden, config.activation) for _ in range(n_groups)
         )
-        self.log_std = nn.Parameter(torch.full((act_dim,), math.log(config.init_std)))
+        self.log_std = nn.Parameter(
+            torch.full((act_dim,), math.log(config.init_std)), requires_grad=config.learn_std
+        )
         norm = config.normalize_observations
         self.obs_normalizer = RunningStandardizer(obs_dim) if norm else nn.Identity()
         self.critic_obs_normalizer = RunningStandardizer(critic_obs_dim) if norm else nn.Identity()
