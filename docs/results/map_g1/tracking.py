@@ -55,14 +55,17 @@ def evaluate_run(seed_dir: Path, n_worlds: int) -> dict:
     config = json.loads((seed_dir / "config.json").read_text())
     rows = read_metrics(seed_dir)
     best = json.loads((seed_dir / "best.json").read_text()) if (seed_dir / "best.json").exists() else {}
+    at_best = next((r for r in rows if int(r["epoch"]) == int(best.get("epoch", -1))), rows[-1])
     agent = BatchedPPO.load(seed_dir / "agent_best.pt")
     env_name, options = config.get("env_name", "UnitreeG1.walk"), evaluation_env_options(config)
     seed = int(config.get("seed", 0)) + SEED_OFFSET
     return {
         "clip": config.get("clip") or G1_TASKS.get(env_name.split(".")[1]).clip,
         "seed": int(config.get("seed", 0)),
-        "env_steps": int(rows[-1]["env_steps"]),
-        "wall_min": float(rows[-1]["wall_time"]) / 60.0,
+        "best_epoch": int(best.get("epoch", rows[-1]["epoch"])),
+        "env_steps": int(at_best["env_steps"]),  # the best agent's, not the run's total
+        "wall_min": float(at_best["wall_time"]) / 60.0,
+        "run_env_steps": int(rows[-1]["env_steps"]),
         "best": best,
         "rsi": whole_clip(agent, env_name, options, n_worlds, seed, rsi=True),
         "first_frame": whole_clip(agent, env_name, options, n_worlds, seed, rsi=False),
@@ -76,15 +79,17 @@ def evaluate_run(seed_dir: Path, n_worlds: int) -> dict:
 
 def table(results: list[dict]) -> str:
     head = (
-        "| clip | seed | samples | wall (min) | start | window (s) | tracked | episode length (s) | "
+        "| clip | seed | best epoch | samples to it | wall (min) | start | window (s) | tracked | "
+        "episode length (s) | "
         "body pos err (m) | pose err (rad) | root pos err (m) | end-effector err (m) |"
     )
-    lines = [head, "|" + "---|" * 12]
+    lines = [head, "|" + "---|" * 13]
     for r in results:
         for start in ("rsi", "first_frame"):
             m = r[start]
             lines.append(
-                f"| {r['clip']} | {r['seed']} | {r['env_steps']:,} | {r['wall_min']:.0f} | "
+                f"| {r['clip']} | {r['seed']} | {r['best_epoch']} | {r['env_steps']:,} | "
+                f"{r['wall_min']:.0f} | "
                 f"{'random frame' if start == 'rsi' else 'frame 0'} | {m['window_s']:.1f} | "
                 f"{m['tracked']:.2f} | {m['episode_length']:.2f} | {m['body_pos_error']:.3f} | "
                 f"{m['pose_error']:.3f} | {m['root_pos_error']:.3f} | {m['end_effector_error']:.3f} |"
