@@ -86,6 +86,9 @@ def test_deepmimic_tracking_policy_learns_from_the_env_reward_alone(tmp_path, cl
     assert all(0.0 < row["mean_reward_imitation"] < 1.0 for row in rows)  # DeepMimic's terms sum to 1
     config = json.loads((tmp_path / "0" / "config.json").read_text())
     assert config.get("discriminator") is None
+    # the G1's lr schedule (docs/results/map_g1): KL-adaptive, desired KL 0.05, floor 1e-4, from 3e-4
+    assert (config["ppo_lr"], config["ppo_desired_kl"], config["ppo_min_lr"]) == (3e-4, 0.05, 1e-4)
+    assert all(row["lr"] >= 1e-4 for row in rows)
 
 
 def test_a_run_checkpointed_before_n_epochs_became_resumable_is_extended(
@@ -176,7 +179,16 @@ def test_the_paper_schedule_has_maps_sizes_and_curriculum(tmp_path):
         ("baseline", 2, ["method___add/forces___none", "--env_name UnitreeG1.walk"]),
         ("steering", 1, ["--env_name UnitreeG1.steering", "--method add"]),
         ("tracking", 7, ["method___deepmimic/clip___walk_0.5 ", "--ppo_schedule fixed --ppo_lr 0.0003"]),
-        ("lr", 5, ["lr___adaptive_kl0.05 ", "--ppo_desired_kl 0.05 --ppo_min_lr 0.0001", "--n_epochs 8 "]),
+        (
+            "lr",
+            5,
+            [
+                "lr___adaptive_kl0.05 ",
+                "--ppo_desired_kl 0.05 --ppo_min_lr 0.0001",
+                "--ppo_lr 0.0001 --ppo_desired_kl 0.01 --ppo_min_lr 1e-05",  # MAP's lr under rsl_rl's rule
+                "--n_epochs 8 ",
+            ],
+        ),
         ("all", 21, ["grid___forces/", "grid___baseline/", "grid___steering/", "grid___tracking/"]),
     ],
 )

@@ -88,7 +88,8 @@ GRIDS.register(
     ],
 )
 LR_SCHEDULES = {
-    "adaptive1e-4": dict(ppo_lr=1e-4),  # MAP's start under rsl_rl's schedule (desired KL 0.01)
+    # MAP's lr under rsl_rl's rule (desired KL 0.01, floor 1e-5): the study's schedule before this grid
+    "adaptive1e-4": dict(ppo_lr=1e-4, ppo_desired_kl=0.01, ppo_min_lr=1e-5),
     "fixed1e-4": dict(ppo_schedule="fixed", ppo_lr=1e-4),
     "fixed3e-4": dict(ppo_schedule="fixed", ppo_lr=3e-4),
     "fixed1e-3": dict(ppo_schedule="fixed", ppo_lr=1e-3),

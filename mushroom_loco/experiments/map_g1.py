@@ -49,10 +49,14 @@ BEST_METRICS = {"episode_length": "max", "body_pos_error": "min", "pose_error": 
 # nothing in a MAP run depends on its total length (the force curriculum counts iterations): a run
 # may be extended by rerunning it with more epochs (delete its "done" file first)
 RESUMABLE_KEYS = ("n_epochs", "checkpoint_every", "torch_threads", "results_dir")
-# MAP section 4: [1024, 512] ReLU networks, lr 1e-4, γ 0.99, λ 0.95, clip 0.2, 5 epochs; the lr starts
-# at 1e-4 under the KL-adaptive schedule (our budgets are ~1000× smaller than the paper's)
+# MAP section 4: [1024, 512] ReLU networks, lr 1e-4, γ 0.99, λ 0.95, clip 0.2, 5 epochs. The lr schedule
+# is ours (docs/results/map_g1, "Which learning rate"): rsl_rl's KL-adaptive rule from 1e-4 with its
+# desired KL 0.01 sinks to the 1e-5 floor in the first epoch (29-D actions: KL ≈ 0.015 even there);
+# a desired KL of 0.05 with a 1e-4 floor, from 3e-4, holds the lr at 1.1-2.2e-4 and learns as a fixed 3e-4
 MAP_PPO = PPOConfig(
-    lr=1e-4,
+    lr=3e-4,
+    desired_kl=0.05,
+    min_lr=1e-4,
     actor_hidden=(1024, 512),
     critic_hidden=(1024, 512),
     activation="relu",
