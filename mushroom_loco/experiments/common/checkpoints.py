@@ -105,14 +105,16 @@ def load_checkpoint(
     manifest = read_manifest(run_dir)
     if manifest is None:
         return None, []
-    if any(all(manifest.get(k) == v for k, v in earlier.items()) for earlier in also):
-        identity = {}
-    for key, value in identity.items():
-        if manifest.get(key) != value:
-            raise CheckpointDamaged(
-                f"{run_dir / MANIFEST} belongs to another run ({key}: {manifest.get(key)!r}, this run "
-                f"{value!r}); it was copied or moved here: use the folder it was written in"
-            )
+
+    def matches(candidate: dict) -> bool:
+        return all(manifest.get(key) == value for key, value in candidate.items())
+
+    if not any(matches(candidate) for candidate in (identity, *also)):
+        key, value = next((k, v) for k, v in identity.items() if manifest.get(k) != v)
+        raise CheckpointDamaged(
+            f"{run_dir / MANIFEST} belongs to another run ({key}: {manifest.get(key)!r}, this run "
+            f"{value!r}); it was copied or moved here: use the folder it was written in"
+        )
     passed_over: list[str] = []
     for entry in (manifest, manifest.get("previous")):
         if not entry:
