@@ -114,3 +114,16 @@ def test_run_killed_mid_epoch_resumes_to_the_same_metrics(tmp_path):
     assert "resuming" in resumed.stdout
     expected, got = metric_cells(tmp_path / "whole" / "0"), metric_cells(tmp_path / "killed" / "0")
     assert len(got) == 4 and got == expected
+
+
+def test_single_critic_from_the_command_line(tmp_path):
+    """The command line passes every hyper-parameter (the two-critic default included), so the
+    single-critic ablation must recognise the default weights by value and use one critic."""
+    from mushroom_loco.experiments.common.command_line import parse_experiment_args
+
+    argv = [f"--{k}={v}" for k, v in TINY.items()]
+    argv += ["--method=single_critic", "--n_epochs=1", f"--results_dir={tmp_path}"]
+    args = parse_experiment_args(experiment, argv)
+    assert args["ppo_reward_group_weights"] == "0.5,0.5"
+    experiment(**args)
+    assert BatchedPPO.load(tmp_path / "0" / "agent_best.pt").n_groups == 1

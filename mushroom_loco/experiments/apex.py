@@ -82,8 +82,9 @@ BEST_METRICS = {"vel_rms": "min", "vel_x_rms": "min", "height_rms": "min", "epis
 # n_epochs is not among them: the prior schedule is defined on the fraction of the whole run
 RESUMABLE_KEYS = ("checkpoint_every", "torch_threads", "results_dir")
 
+MULTI_CRITIC_WEIGHTS = (0.5, 0.5)  # APEX's two critics (task, imitation) weighted equally
 HYPER_PARAMETERS = HyperParameters(
-    {"ppo_": PPOConfig(reward_group_weights=(0.5, 0.5)), "disc_": DiscriminatorConfig()}
+    {"ppo_": PPOConfig(reward_group_weights=MULTI_CRITIC_WEIGHTS), "disc_": DiscriminatorConfig()}
 )
 
 
@@ -228,7 +229,8 @@ def experiment(
         physics_threads=physics_threads,
     )
     config = HYPER_PARAMETERS.config("ppo_", hyper)
-    if not chosen.multi_critic and "ppo_reward_group_weights" not in options:
+    if not chosen.multi_critic and config.reward_group_weights == MULTI_CRITIC_WEIGHTS:
+        # the command line passes every hyper-parameter, so the default is recognised by value
         config = replace(config, reward_group_weights=(1.0,))
     disc_config = discriminator_config(chosen, hyper)
     schedule = ActionPriorSchedule(prior_kind, total_iterations=max(n_epochs, 1) * n_iterations_per_epoch)
