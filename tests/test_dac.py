@@ -1,6 +1,7 @@
-"""Off-policy imitation from observation (algorithms/sac.py, algorithms/dac.py): DAC's absorbing
-state and time-outs in a hand-built buffer, a discriminator that sees only (s, s'), and a point-mass
-run that imitates the expert without a reward."""
+"""Off-policy adversarial imitation (algorithms/sac.py, algorithms/dac.py): DAC's absorbing state
+and time-outs in a hand-built buffer, a discriminator that sees only (s, s') in the fO forms and
+(s, a) with the action zeroed at the absorbing state in the others, VAIL's bottleneck, and
+point-mass runs that imitate the expert without a reward."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from mushroom_rl.core import MDPInfo
 from mushroom_rl.utils.spaces import Box
 from point_mass_imitation import mean_return, point_mass_task
 
-from mushroom_loco.algorithms.dac import DACfO
+from mushroom_loco.algorithms.dac import DAC, VDAC, DACfO, VDACfO
 from mushroom_loco.algorithms.demonstrations import DemonstrationError, Demonstrations
 from mushroom_loco.algorithms.sac import SAC, SACConfig
 
@@ -92,6 +93,40 @@ def test_the_discriminator_sees_only_state_pairs_and_scores_the_absorbing_state(
         DACfO(info(), Demonstrations(states=np.zeros((5, 4)), next_states=np.zeros((5, 4))), SMALL)
 
 
+def test_the_state_action_forms_see_actions_except_at_the_absorbing_state():
+    rng = np.random.default_rng(0)
+    states, next_states = rng.normal(size=(200, 3)), rng.normal(size=(200, 3))
+    demos = Demonstrations(states=states, next_states=next_states, actions=rng.uniform(-1, 1, (200, 2)))
+    agent = DAC(info(), demos, SMALL)
+    assert agent.features.size == (3 + 1) + 2  # (s, a) with the indicator; no s'
+    s, s2 = agent.with_indicator(rng.normal(size=(5, 3))), agent.with_indicator(rng.normal(size=(5, 3)))
+    a = rng.uniform(-1, 1, (5, 2))
+    assert not np.allclose(agent.style_reward(s, a, s2), agent.style_reward(s, -a, s2))
+    np.testing.assert_array_equal(agent.style_reward(s, a, s2), agent.style_reward(s, a, s2[::-1]))
+    # the absorbing state's reward is one number whatever the action (its closed-form value's premise)
+    absorbed = agent.with_indicator(np.zeros((2, 3)), 1.0)
+    np.testing.assert_array_equal(
+        agent.style_reward(absorbed, np.array([[1.0, -1.0], [0.3, 0.2]]), absorbed),
+        agent.style_reward(absorbed, np.zeros((2, 2)), absorbed),
+    )
+    with pytest.raises(DemonstrationError, match="needs expert actions of the env's 2"):
+        DAC(info(), Demonstrations(states=states, next_states=next_states), SMALL)
+    with pytest.raises(DemonstrationError, match="got 3"):
+        VDAC(info(), Demonstrations(states, next_states, rng.normal(size=(200, 3))), SMALL)
+
+
+def test_the_variational_forms_train_a_bottlenecked_discriminator():
+    rng = np.random.default_rng(0)
+    demos = Demonstrations(rng.normal(size=(200, 3)), rng.normal(size=(200, 3)), rng.uniform(-1, 1, (200, 2)))
+    for cls, plain in ((VDAC, DAC), (VDACfO, DACfO)):
+        agent = cls(info(), demos, SMALL)
+        assert hasattr(agent.discriminator.discriminator, "encoder")  # the bottleneck's encoder
+        assert not hasattr(plain(info(), demos, SMALL).discriminator.discriminator, "encoder")
+        agent.store(*_parsed(transitions([False, True, False], [False, True, True])))
+        log = agent.disc_log[-1]
+        assert np.isfinite(log["disc_kl"]) and log["disc_kl"] > 0 and log["beta"] >= 0
+
+
 def test_the_exact_absorbing_value_replaces_the_critics_on_absorbing_rows_only():
     """absorbing_value="exact": a row whose next state is absorbing bootstraps from the closed form
     (r_abs − α E log π) / (1 − γ); the others from the target critics as before."""
@@ -160,6 +195,25 @@ def test_dacfo_imitates_the_point_mass_expert_without_a_reward():
     assert max(scores[8:]) >= 0.85, scores
 
 
+@pytest.mark.learning
+def test_dac_imitates_the_point_mass_expert_from_state_action_pairs():
+    """DAC's own form, (s, a): score ≥ 0.85 within 12 k steps (measured: 0.92 at 5 k, 0.99 at 12 k;
+    DACfO from (s, s'): 0.90 at 9 k)."""
+    from mushroom_rl.core import Core
+
+    torch.set_num_threads(1)
+    task = point_mass_task(0)
+    agent = DAC(task.env.info, task.demonstrations, SMALL, seed=0)
+    core = Core(agent, task.env)
+    scores = []
+    for _ in range(12):
+        core.learn(n_steps=1000, n_steps_per_fit=50, quiet=True)
+        agent.deterministic = True
+        scores.append((mean_return(agent, task.env) - task.j_random) / (task.j_expert - task.j_random))
+        agent.deterministic = False
+    assert max(scores[8:]) >= 0.85, scores
+
+
 def test_the_off_policy_experiment_writes_a_run_whose_agent_loads(tmp_path):
     from mushroom_loco.environments import LocoEnv
     from mushroom_loco.experiments.off_policy_imitation import experiment
@@ -173,6 +227,26 @@ def test_the_off_policy_experiment_writes_a_run_whose_agent_loads(tmp_path):
     assert action.shape == (12,) and np.all(np.abs(action) <= 1.0)
     with pytest.raises(TypeError, match="did you mean 'sac_warmup'"):
         experiment(sac_warmpu=10, results_dir=str(tmp_path / "typo"))
+
+
+def test_the_state_action_form_runs_on_torque_data_and_refuses_position_control(tmp_path):
+    """The MPC expert's actions are torques: DAC (s, a) runs on the torque task and is refused on
+    the position-controlled one, where only the fO forms apply."""
+    from mushroom_loco.experiments.off_policy_imitation import experiment
+
+    row = experiment(algorithm="VDAC", n_epochs=1, results_dir=str(tmp_path / "vdac"), **TINY_RUN)
+    assert np.isfinite(row["R_deterministic"]) and row["disc_kl"] > 0
+    assert type(SAC.load(tmp_path / "vdac" / "0" / "agent_best.pt")) is SAC
+    with pytest.raises(ValueError, match="DAC imitates actions.*'torque' actions"):
+        experiment(
+            algorithm="DAC",
+            env_name="UnitreeA1.straight.position",
+            n_epochs=1,
+            results_dir=str(tmp_path / "position"),
+            **TINY_RUN,
+        )
+    with pytest.raises(KeyError, match="off-policy imitation algorithm"):
+        experiment(algorithm="GAIL", n_epochs=1, results_dir=str(tmp_path / "gail"), **TINY_RUN)
 
 
 def test_an_off_policy_run_extended_after_a_checkpoint_equals_the_longer_run(tmp_path):

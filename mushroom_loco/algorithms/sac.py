@@ -37,6 +37,8 @@ from mushroom_loco.algorithms.networks import mlp
 from mushroom_loco.utils.memory import check_fits
 
 ABSORBING_VALUES = ("learned", "exact")
+# the agents whose files ``SAC.load`` reads (DAC's forms add only a discriminator, not saved)
+SAC_FAMILY = ("SAC", "DAC", "DACfO", "VDAC", "VDACfO")
 ABSORBING_SAMPLES = 64  # actions drawn at the absorbing state for its entropy term
 
 
@@ -320,7 +322,7 @@ class SAC(Agent):
     @classmethod
     def load(cls, path: str | Path) -> SAC:
         payload = load_checkpoint(path)
-        if payload["agent_class"] not in ("SAC", "DACfO"):
+        if payload["agent_class"] not in SAC_FAMILY:
             raise CheckpointError(f"{path} holds a {payload['agent_class']} agent, not a SAC agent")
         config = payload["config"]
         config = SACConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in config.items()})

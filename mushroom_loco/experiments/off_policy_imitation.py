@@ -1,7 +1,7 @@
-"""Off-policy imitation from observation on the A1 (issue 28): DACfO (``algorithms/dac.py``: SAC on
-the reward of a discriminator of (s, s'), DAC's absorbing state) on the thesis's task and control,
-no task reward, the thesis's metrics every epoch — to see how many fewer samples than the on-policy
-VAILfO-TRPO it needs to walk.
+"""Off-policy adversarial imitation on the A1 (issue 28): DAC's forms (``algorithms/dac.py``: SAC on
+the reward of a discriminator of (s, a) or (s, s'), with or without VAIL's bottleneck, DAC's
+absorbing state) on the thesis's task and control, no task reward, the thesis's metrics every
+epoch — to see how many fewer samples than the on-policy GAIL/VAIL(fO)-TRPO they need to walk.
 
     python -m mushroom_loco.experiments.off_policy_imitation --env_name UnitreeA1.straight.torque --seed 0
 
@@ -16,7 +16,7 @@ from pathlib import Path
 
 from mushroom_rl.core import Core
 
-from mushroom_loco.algorithms.dac import DAC_DISCRIMINATOR, DACfO
+from mushroom_loco.algorithms.dac import DAC, DAC_DISCRIMINATOR, VDAC, DACfO, VDACfO
 from mushroom_loco.algorithms.demonstrations import Demonstrations
 from mushroom_loco.algorithms.sac import SACConfig
 from mushroom_loco.algorithms.vector_core import VectorCore
@@ -30,8 +30,14 @@ from mushroom_loco.experiments.common.trainers import (
     imitation_log_line,
 )
 from mushroom_loco.experiments.imitation import BEST_METRICS, imitation_env
+from mushroom_loco.registry import Registry
 
-__all__ = ["HYPER_PARAMETERS", "OffPolicyTrainer", "experiment"]
+__all__ = ["ALGORITHMS", "HYPER_PARAMETERS", "OffPolicyTrainer", "experiment"]
+
+# the off-policy counterparts of the thesis's GAIL, VAIL, GAILfO and VAILfO (section 5.2)
+ALGORITHMS: Registry[type] = Registry("off-policy imitation algorithm")
+for _algorithm in (DAC, VDAC, DACfO, VDACfO):
+    ALGORITHMS.register(_algorithm.__name__, _algorithm)
 
 # 1 M transitions of the A1's 37-D observation pairs are ~350 MB: a run keeps 500 k
 HYPER_PARAMETERS = HyperParameters({"sac_": SACConfig(replay_size=500_000), "disc_": DAC_DISCRIMINATOR})
@@ -45,6 +51,7 @@ class OffPolicyTrainer(ImitationTrainer):
 
 def experiment(
     env_name: str = "UnitreeA1.straight.torque",
+    algorithm: str = "DACfO",
     dataset_path: str = "",
     expert_backend: str = "mujoco",
     expert_samples: int = 10_000,
@@ -63,10 +70,13 @@ def experiment(
     results_dir: str = "./logs",
     **options,
 ) -> dict:
-    """One DACfO run; returns the last epoch's metrics. Already ``done`` runs return at once.
+    """One off-policy imitation run; returns the last epoch's metrics. Already ``done`` runs return
+    at once.
 
     Args:
         env_name: a UnitreeA1 task (thesis: UnitreeA1.straight.torque);
+        algorithm: DAC | VDAC (the discriminator on (s, a): GAIL's, VAIL's; the demonstrations'
+            actions must be of the env's control mode) | DACfO | VDACfO (on (s, s'));
         dataset_path: expert dataset (.npz); empty: generate one with the MPC (expert_backend,
             expert_samples per trajectory, expert_noise_seeds), cached in the run folder;
         expert_backend: mujoco | pybullet, the MPC expert's simulator;
@@ -93,6 +103,7 @@ def experiment(
     physics = physics_options(arguments)
     hyper, labels = HYPER_PARAMETERS.split(options, known=inspect.signature(experiment).parameters)
     sac_config, disc_config = (HYPER_PARAMETERS.config(prefix, hyper) for prefix in ("sac_", "disc_"))
+    algo = ALGORITHMS.get(algorithm)
     check_imitation_counts(
         n_epochs,
         n_steps_per_epoch,
@@ -107,6 +118,7 @@ def experiment(
     build = partial(
         _build_trainer,
         env_name=env_name,
+        algo=algo,
         sac_config=sac_config,
         disc_config=disc_config,
         demonstrations=(dataset_path, expert_backend, expert_samples, expert_noise_seeds),
@@ -121,6 +133,7 @@ def experiment(
 def _build_trainer(
     run_dir: Path,
     env_name: str,
+    algo: type,
     sac_config: SACConfig,
     disc_config,
     demonstrations: tuple,
@@ -131,10 +144,17 @@ def _build_trainer(
 ) -> OffPolicyTrainer:
     dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
     env = imitation_env(env_name, dataset, n_envs, n_envs > 1, seed, physics or {})
+    if not algo.state_only and dataset.action_mode != env.control.name:
+        raise ValueError(
+            f"{algo.__name__} imitates actions, but the demonstrations hold {dataset.action_mode!r} "
+            f"actions and {env_name} is controlled by {env.control.name!r}; use the fO form or matching data"
+        )
     demos = Demonstrations.from_trajectories(
-        dataset, lambda qpos, qvel, goal: env.obs_from_state(qpos, qvel, goal, group="policy")
+        dataset,
+        lambda qpos, qvel, goal: env.obs_from_state(qpos, qvel, goal, group="policy"),
+        with_actions=not algo.state_only,
     )
-    agent = DACfO(env.info, demos, sac_config, disc_config, seed=seed)
+    agent = algo(env.info, demos, sac_config, disc_config, seed=seed)
     core = VectorCore(agent, env) if n_envs > 1 else Core(agent, env)
     return OffPolicyTrainer(agent, env, core, *steps, expert_touchdowns=expert_cadence(dataset))
 
