@@ -24,9 +24,10 @@ def load_launcher():
     "grid, n_configs, expected",
     [
         ("control", 2, ["--env_name UnitreeA1.straight.position", "control___torque"]),
+        ("algorithms", 4, ["--algorithm VDAC", "algorithm___VDACfO", "UnitreeA1.straight.torque"]),
         ("tasks", 3, ["--env_name UnitreeA1.8dir_any_yaw.torque", "task___8dir_any_yaw"]),
         ("absorbing", 2, ["--sac_absorbing_value learned", "absorbing___exact"]),
-        ("all", 7, ["grid___control/", "grid___tasks/", "grid___absorbing/"]),
+        ("all", 11, ["grid___control/", "grid___algorithms/", "grid___tasks/", "grid___absorbing/"]),
     ],
 )
 def test_each_grid_writes_a_script_per_run_and_seed(tmp_path, capsys, grid, n_configs, expected):

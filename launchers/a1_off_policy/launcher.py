@@ -1,14 +1,15 @@
-"""The thesis's sections by off-policy imitation from observation (DACfO: SAC on a discriminator of
-(s, s'), DAC's absorbing state, no task reward), over seeds with experiment_launcher.
+"""The thesis's sections by off-policy adversarial imitation (DAC's forms: SAC on a discriminator of
+(s, s') or (s, a), DAC's absorbing state, no task reward), over seeds with experiment_launcher.
 
     python launchers/a1_off_policy/launcher.py --grid control --local --n_parallel 2
     python launchers/a1_off_policy/launcher.py --grid all --test        # write scripts, submit nothing
 
-Grids: ``control`` (section 5.1) torque vs position control on the straight task; ``tasks``
-(section 5.3) straight, 8 directions, 8 directions regardless of yaw (torque); both with DAC's
-learned absorbing value (the configuration that reached R ≥ 980); ``absorbing`` that value against
-its closed form (torque, straight: docs/results/thesis_off_policy). Section 5.2's action-based
-pair (GAIL, VAIL) has no off-policy counterpart here: DACfO imitates observations only.
+Grids: ``control`` (section 5.1) torque vs position control on the straight task; ``algorithms``
+(section 5.2) the off-policy counterparts of GAIL, VAIL, GAILfO, VAILfO: DAC, VDAC (on (s, a), the
+MPC expert's torques), DACfO, VDACfO (on (s, s')), torque, straight; ``tasks`` (section 5.3)
+straight, 8 directions, 8 directions regardless of yaw (torque); all DACfO with DAC's learned
+absorbing value (the configuration that reached R ≥ 980) unless the grid says otherwise;
+``absorbing`` that value against its closed form (torque, straight: docs/results/thesis_off_policy).
 Schedule: 50 epochs × 20 k steps (1 M), SAC updating every 4 transitions, 10 evaluation episodes
 per policy; ``--quick`` is a smoke run.
 """
@@ -52,6 +53,10 @@ GRIDS: Registry[list[dict]] = Registry("grid")
 GRIDS.register(
     "control",
     [dict(control__=c, env_name=f"UnitreeA1.straight.{c}") for c in ("torque", "position")],
+)
+GRIDS.register(
+    "algorithms",
+    [dict(algorithm__=a, env_name="UnitreeA1.straight.torque") for a in ("DAC", "VDAC", "DACfO", "VDACfO")],
 )
 GRIDS.register(
     "tasks",

@@ -31,7 +31,7 @@ EXPERIMENTS = {
     ),
     "off_policy": Experiment(
         "mushroom_loco.experiments.off_policy_imitation",
-        "off-policy imitation from observation (DACfO: SAC on a discriminator of (s, s')) on the A1",
+        "off-policy adversarial imitation (DAC, VDAC, DACfO, VDACfO: SAC on a discriminator) on the A1",
     ),
 }
 
