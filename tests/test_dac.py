@@ -176,41 +176,36 @@ def test_batched_actions_and_the_warm_up():
     np.testing.assert_array_equal(a[0], a[1])
 
 
-@pytest.mark.learning
-def test_dacfo_imitates_the_point_mass_expert_without_a_reward():
-    """From 50 expert episodes of (s, s') only, no reward: score (J − J_random)/(J_expert − J_random)
-    ≥ 0.85 within 12 k steps (measured: 0.90 at 9 k, 1.02 at 12 k; SAC on the true reward: 0.99 at 4 k)."""
+def point_mass_scores(algorithm: type, n_rounds: int = 12) -> list[float]:
+    """The deterministic policy's score (J − J_random)/(J_expert − J_random) after each 1000 steps
+    of ``algorithm`` on the point mass's 50 expert episodes, no reward."""
     from mushroom_rl.core import Core
 
     torch.set_num_threads(1)
     task = point_mass_task(0)
-    agent = DACfO(task.env.info, task.demonstrations, SMALL, seed=0)
+    agent = algorithm(task.env.info, task.demonstrations, SMALL, seed=0)
     core = Core(agent, task.env)
     scores = []
-    for _ in range(12):
+    for _ in range(n_rounds):
         core.learn(n_steps=1000, n_steps_per_fit=50, quiet=True)
         agent.deterministic = True
         scores.append((mean_return(agent, task.env) - task.j_random) / (task.j_expert - task.j_random))
         agent.deterministic = False
+    return scores
+
+
+@pytest.mark.learning
+def test_dacfo_imitates_the_point_mass_expert_without_a_reward():
+    """From (s, s') only: score ≥ 0.85 within 12 k steps (measured: 0.90 at 9 k, 1.02 at 12 k; SAC on
+    the true reward: 0.99 at 4 k)."""
+    scores = point_mass_scores(DACfO)
     assert max(scores[8:]) >= 0.85, scores
 
 
 @pytest.mark.learning
 def test_dac_imitates_the_point_mass_expert_from_state_action_pairs():
-    """DAC's own form, (s, a): score ≥ 0.85 within 12 k steps (measured: 0.92 at 5 k, 0.99 at 12 k;
-    DACfO from (s, s'): 0.90 at 9 k)."""
-    from mushroom_rl.core import Core
-
-    torch.set_num_threads(1)
-    task = point_mass_task(0)
-    agent = DAC(task.env.info, task.demonstrations, SMALL, seed=0)
-    core = Core(agent, task.env)
-    scores = []
-    for _ in range(12):
-        core.learn(n_steps=1000, n_steps_per_fit=50, quiet=True)
-        agent.deterministic = True
-        scores.append((mean_return(agent, task.env) - task.j_random) / (task.j_expert - task.j_random))
-        agent.deterministic = False
+    """DAC's own form, (s, a): score ≥ 0.85 within 12 k steps (measured: 0.92 at 5 k, 0.99 at 12 k)."""
+    scores = point_mass_scores(DAC)
     assert max(scores[8:]) >= 0.85, scores
 
 
