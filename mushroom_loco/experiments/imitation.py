@@ -205,6 +205,17 @@ def experiment(
     return run_study(arguments, record, BEST_METRICS, build, log=imitation_log_line)
 
 
+def check_action_mode(algo: type, dataset, env, env_name: str) -> None:
+    """A state-action imitator (``algo.state_only`` False) needs demonstrations whose actions are of
+    the env's control mode (the MPC's torques fit only the torque tasks)."""
+    if not algo.state_only and dataset.action_mode != env.control.name:
+        raise ValueError(
+            f"{algo.__name__} imitates actions, but the demonstrations hold {dataset.action_mode!r} "
+            f"actions and {env_name} is controlled by {env.control.name!r}; "
+            "use the fO variant or matching data"
+        )
+
+
 def build_trainer(
     run_dir: Path,
     env_name: str,
@@ -229,12 +240,7 @@ def build_trainer(
     # a fit holds its n_steps_per_fit transitions (s, a, r, s', flags) as float64 arrays, ~2x for copies
     obs_dim, act_dim = env.info.observation_space.shape[0], env.info.action_space.shape[0]
     check_fits("transitions of a fit", steps[1], 16 * (2 * obs_dim + act_dim + 4), name="n_steps_per_fit")
-    if not algo.state_only and dataset.action_mode != env.control.name:
-        raise ValueError(
-            f"{algo.__name__} imitates actions, but the demonstrations hold {dataset.action_mode!r} "
-            f"actions and {env_name} is controlled by {env.control.name!r}; "
-            "use the fO variant or matching data"
-        )
+    check_action_mode(algo, dataset, env, env_name)
     # with foot forces the demonstrations are the 37-D "disc" rows, the mask their part of the 49
     group = "disc" if foot_forces else "policy"
     demos = Demonstrations.from_trajectories(

@@ -29,7 +29,7 @@ from mushroom_loco.experiments.common.trainers import (
     expert_cadence,
     imitation_log_line,
 )
-from mushroom_loco.experiments.imitation import BEST_METRICS, imitation_env
+from mushroom_loco.experiments.imitation import BEST_METRICS, check_action_mode, imitation_env
 from mushroom_loco.registry import Registry
 
 __all__ = ["ALGORITHMS", "HYPER_PARAMETERS", "OffPolicyTrainer", "experiment"]
@@ -144,11 +144,7 @@ def _build_trainer(
 ) -> OffPolicyTrainer:
     dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
     env = imitation_env(env_name, dataset, n_envs, n_envs > 1, seed, physics or {})
-    if not algo.state_only and dataset.action_mode != env.control.name:
-        raise ValueError(
-            f"{algo.__name__} imitates actions, but the demonstrations hold {dataset.action_mode!r} "
-            f"actions and {env_name} is controlled by {env.control.name!r}; use the fO form or matching data"
-        )
+    check_action_mode(algo, dataset, env, env_name)
     demos = Demonstrations.from_trajectories(
         dataset,
         lambda qpos, qvel, goal: env.obs_from_state(qpos, qvel, goal, group="policy"),
