@@ -194,23 +194,13 @@ class GoalKeys:
 
 
 def load_agent(path: str | Path):
-    """An agent from a checkpoint: ``BatchedPPO`` (``.pt``, the APEX study) or a GAIL-family agent
-    (``.msh``, the thesis study; its class is read from the file), checked against what its run
-    folder recorded of it (``verify_agent_file``)."""
+    """An agent from a checkpoint: ``BatchedPPO`` (``.pt``, the APEX study), a SAC-family agent
+    (``.pt``, the off-policy study) or a GAIL-family agent (``.msh``, the thesis study), its class read
+    from the file, checked against what its run folder recorded of it (``verify_agent_file``)."""
+    from mushroom_loco.algorithms import load_agent_file
     from mushroom_loco.experiments.common.checkpoints import verify_agent_file
 
-    path = verify_agent_file(path)
-    if path.suffix == ".pt":
-        from mushroom_loco.algorithms import BatchedPPO
-
-        return BatchedPPO.load(path)
-    if path.suffix == ".msh":
-        from mushroom_loco.algorithms import AdversarialImitation
-
-        return AdversarialImitation.load(path)
-    from mushroom_loco.algorithms import CheckpointError
-
-    raise CheckpointError(f"{path}: expected a BatchedPPO checkpoint (.pt) or a GAIL-family agent (.msh)")
+    return load_agent_file(verify_agent_file(path))
 
 
 def make_env(env_name: str, seed: int = 0, prior_weight: float = 0.0, **env_options):

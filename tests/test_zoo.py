@@ -9,6 +9,7 @@ import pytest
 import torch
 
 from mushroom_loco.algorithms import BatchedPPO
+from mushroom_loco.algorithms.sac import SAC
 from mushroom_loco.zoo import POLICY_DIR, ZOO, ZooError, load_policy
 
 # name -> (lowest R over the worlds, largest |touchdowns / expert's − 1|); R is the thesis's
@@ -32,9 +33,10 @@ def test_the_zoo_holds_the_policies_the_issue_asks_for():
 def test_zoo_policy_loads_weights_only_and_walks(name):
     assert name in BOUNDS, f"state a test bound for the new zoo policy {name!r}"
     payload = torch.load(POLICY_DIR / f"{name}.pt", weights_only=True)
-    assert "optimizer" not in payload and all(not k.startswith("critics") for k in payload["policy"])
+    actor_only = payload.get("policy", payload)  # a BatchedPPO's policy part, or a SAC actor's file
+    assert "optimizer" not in payload and all(not k.startswith("critics") for k in actor_only)
     policy = load_policy(name)
-    assert isinstance(policy.agent, BatchedPPO)
+    assert isinstance(policy.agent, (BatchedPPO, SAC))
     metrics = policy.evaluate(n_worlds=4, n_steps=1000, seed=7)
     min_r, tolerance = BOUNDS[name]
     assert metrics["episode_length"] == 1000.0 and metrics["fall_rate"] == 0.0

@@ -7,6 +7,7 @@ from mushroom_loco.algorithms.adversarial import (
     TransitionFeatures,
     preset,
 )
+from mushroom_loco.algorithms.agent_files import load_agent_file
 from mushroom_loco.algorithms.checkpoint import CheckpointError
 from mushroom_loco.algorithms.demonstrations import DemonstrationError, Demonstrations
 from mushroom_loco.algorithms.discriminators import Discriminator, VariationalDiscriminator
@@ -39,5 +40,6 @@ __all__ = [
     "TransitionFeatures",
     "VAILfO",
     "VariationalDiscriminator",
+    "load_agent_file",
     "preset",
 ]

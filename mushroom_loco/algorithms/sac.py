@@ -304,19 +304,23 @@ class SAC(Agent):
         return (reward - alpha * log_p.mean()) / (1.0 - self.gamma)
 
     # saving ----------------------------------------------------------------------------------
-    def save(self, path: str | Path, full_save: bool = False) -> Path:
-        """The networks and the temperature (``full_save``: optimizers and replay buffer too) as a
-        weights-only torch file; ``load`` gives an agent that acts as this one."""
+    def save(self, path: str | Path, full_save: bool = False, policy_only: bool = False) -> Path:
+        """The networks and the temperature as a weights-only torch file; ``load`` gives an agent that
+        acts as this one (``full_save`` is mushroom-rl's signature: a run's resume file, not this one,
+        holds the optimizers and the replay). ``policy_only``: a
+        deployment file (the model zoo's): the actor alone, a third of the size; it acts, it cannot
+        train on."""
         payload = {
             "agent_class": type(self).__name__,
             "config": asdict(self.config),
             "absorbing_state": self.absorbing_state,
             "mdp_info": mdp_info_state(self.mdp_info),
             "actor": self.actor.state_dict(),
-            "critics": self.critics.state_dict(),
-            "target_critics": self.target_critics.state_dict(),
-            "log_alpha": self.log_alpha.detach().clone(),
         }
+        if not policy_only:
+            payload["critics"] = self.critics.state_dict()
+            payload["target_critics"] = self.target_critics.state_dict()
+            payload["log_alpha"] = self.log_alpha.detach().clone()
         return save_checkpoint(path, payload)
 
     @classmethod
@@ -333,8 +337,9 @@ class SAC(Agent):
             payload["absorbing_state"],
         )
         agent.actor.load_state_dict(payload["actor"])
-        agent.critics.load_state_dict(payload["critics"])
-        agent.target_critics.load_state_dict(payload["target_critics"])
-        agent.log_alpha.data.copy_(payload["log_alpha"])
+        if "critics" in payload:  # not a deployment file (``policy_only``)
+            agent.critics.load_state_dict(payload["critics"])
+            agent.target_critics.load_state_dict(payload["target_critics"])
+            agent.log_alpha.data.copy_(payload["log_alpha"])
         agent.buffer.n_added = agent.config.warmup  # acts with its actor, not the warm-up's uniform draws
         return agent

@@ -1,7 +1,8 @@
 """The model zoo: trained policies shipped inside the package, so a walking robot is one call away.
 
-Each entry is three files in ``zoo/policies/``: ``<name>.pt`` (a ``BatchedPPO`` deployment file —
-actor, observation normalizer, log σ; ``torch.load(weights_only=True)``), ``<name>.json`` (the env
+Each entry is three files in ``zoo/policies/``: ``<name>.pt`` (a deployment file, the actor alone:
+a ``BatchedPPO``'s with its observation normalizer and log σ, or a SAC-family agent's of the
+off-policy study; ``torch.load(weights_only=True)``), ``<name>.json`` (the env
 it runs in, how it was trained, the metrics it reached and the command that made them) and, for
 envs that start from demonstrations, ``<name>_starts.npz`` (the start states: the first 45 % of the
 expert trajectories it was trained from, a validated ``TrajectoryDataset``).
@@ -73,12 +74,12 @@ class ZooPolicy:
     """A loaded zoo policy: the agent (deterministic by default) and its entry."""
 
     def __init__(self, entry: ZooEntry) -> None:
-        from mushroom_loco.algorithms import BatchedPPO
+        from mushroom_loco.algorithms import load_agent_file
 
         if not entry.policy_path.is_file():
             raise ZooError(f"zoo policy {entry.name!r} has no weights at {entry.policy_path}")
         self.entry = entry
-        self.agent = BatchedPPO.load(entry.policy_path)
+        self.agent = load_agent_file(entry.policy_path)
         self.agent.deterministic = True
 
     def env_options(self, start: str = "walking", **options) -> dict:

@@ -3,7 +3,8 @@ and a JSON card with the env, the training run's facts and the metrics measured 
 
     python -m mushroom_loco.zoo.export RUN_DIR --name a1_straight [--description TEXT]
 
-RUN_DIR is ``<results_dir>/<seed>`` of a ``fast_imitation`` run (A1) or an ``apex`` run (Go2).
+RUN_DIR is ``<results_dir>/<seed>`` of a ``fast_imitation`` or ``off_policy_imitation`` run (A1) or
+an ``apex`` run (Go2).
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ def start_states(dataset, fraction: float = START_FRACTION, stride: int = START_
 
 
 def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 16) -> dict:
-    from mushroom_loco.algorithms import BatchedPPO
+    from mushroom_loco.algorithms import load_agent_file
     from mushroom_loco.datasets import save_dataset
     from mushroom_loco.experiments.evaluation_envs import evaluation_env_options
 
@@ -60,7 +61,7 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
     env_name = config["env_name"]
     from mushroom_loco.experiments.common.checkpoints import verify_agent_file
 
-    agent = BatchedPPO.load(verify_agent_file(run_dir / "agent_best.pt"))
+    agent = load_agent_file(verify_agent_file(run_dir / "agent_best.pt"))
     POLICY_DIR.mkdir(parents=True, exist_ok=True)
     agent.save(POLICY_DIR / f"{name}.pt", policy_only=True)
     card = {
