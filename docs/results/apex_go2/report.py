@@ -17,6 +17,7 @@ import numpy as np
 from mushroom_loco.algorithms.ppo import BatchedPPO
 from mushroom_loco.environments import LocoEnv
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
+from mushroom_loco.evaluation.walking import touchdowns_per_second
 from mushroom_loco.experiments.apex import evaluation_env_options
 from mushroom_loco.plotting.__main__ import report
 from mushroom_loco.plotting.gait import gait_report
@@ -42,8 +43,9 @@ def deployment_contacts(
     return np.array(contacts)
 
 
-def touchdowns_per_second(contacts: np.ndarray, dt: float) -> float:
-    """Mean over feet of lift-off → touch-down transitions per second."""
+def contact_transitions_per_second(contacts: np.ndarray, dt: float) -> float:
+    """Mean over feet of every air → contact transition per second, one-step chatter included (what
+    this report counted as touchdowns before the debounced count below)."""
     if len(contacts) < 2:
         return float("nan")
     downs = np.sum(contacts[1:] & ~contacts[:-1], axis=0)
@@ -51,13 +53,18 @@ def touchdowns_per_second(contacts: np.ndarray, dt: float) -> float:
 
 
 def gait_summary(contacts: np.ndarray, feet: tuple[str, ...], dt: float) -> dict:
+    """Pairing, duty factors and cadence: ``touchdowns_per_s`` counts a contact only after
+    ``MIN_AIR_TIME`` in the air, as the A1 and terrain evaluators do (a foot chattering off the
+    ground for one control step is no step); ``chatter_per_s`` is the rest of the transitions."""
     stats = contact_statistics(contacts, feet)
+    steps = float(np.mean(touchdowns_per_second(contacts, dt))) if len(contacts) >= 2 else float("nan")
     return {
         "steps": int(len(contacts)),
         "pairing": stats.pairing,
         "duty": {leg: round(d, 2) for leg, d in stats.duty.items()},
         "in_phase": ["-".join(pair) for pair in stats.in_phase],
-        "touchdowns_per_s": round(touchdowns_per_second(contacts, dt), 2),
+        "touchdowns_per_s": round(steps, 2),
+        "chatter_per_s": round(contact_transitions_per_second(contacts, dt) - steps, 2),
     }
 
 
