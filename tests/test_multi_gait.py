@@ -233,6 +233,23 @@ def test_contact_statistics_of_ideal_patterns():
         contact_statistics(np.ones((10, 3), bool), FEET)
 
 
+def test_footfall_summary_counts_no_chatter_as_steps():
+    """A trot at 2 strides/s (dt 0.02: 25 steps a stride) whose FL foot chatters off the ground for one
+    control step in every stance: the chatter is counted apart, not as a step."""
+    from mushroom_loco.evaluation.footfalls import footfall_summary
+
+    t = np.arange(200) % 25 < 13
+    trot = np.stack([t, ~t, ~t, t], axis=1)
+    summary = footfall_summary(trot, FEET, dt=0.02)
+    assert summary["pairing"] == "diagonal" and summary["touchdowns_per_s"] == pytest.approx(1.88, abs=0.01)
+    assert summary["chatter_per_s"] == 0.0
+    chattering = trot.copy()
+    chattering[np.arange(200) % 25 == 18, 1] = False  # FL lifts for one step mid-stance
+    summary = footfall_summary(chattering, FEET, dt=0.02)
+    assert summary["touchdowns_per_s"] == pytest.approx(1.88, abs=0.01)
+    assert summary["chatter_per_s"] == pytest.approx(8 / 4 / 4.0, abs=0.01)  # 8 chatters of one foot in 4 s
+
+
 def test_gait_pattern_of_an_untrained_agent_is_plotted(tmp_path):
     env = BatchedLocoEnv("UnitreeGo2.gaits", 1, seed=0, **QUIET)
     config = PPOConfig(actor_hidden=(16,), critic_hidden=(16,), reward_group_weights=(0.5, 0.5))

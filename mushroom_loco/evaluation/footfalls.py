@@ -77,3 +77,29 @@ def _pairing(legs: list[str], in_phase: set[tuple[str, str]]) -> str:
             if in_phase == {pair for pair, k in kinds.items() if k == kind}:
                 return kind
     return "mixed"
+
+
+def footfall_summary(contacts: np.ndarray, foot_names: Sequence[str], dt: float) -> dict:
+    """A rollout's footfalls as the APEX tables print them: pairing, duty factors, the pairs in
+    phase and the cadence. ``touchdowns_per_s`` (mean over feet) counts a contact only after
+    ``walking.MIN_AIR_TIME`` in the air, as the A1 and terrain evaluators do: a foot that chatters
+    off the ground for one control step takes no step. ``chatter_per_s`` is the rest of the air →
+    contact transitions, so that a raw transition count (what the APEX report printed before) is
+    their sum."""
+    from mushroom_loco.evaluation.walking import touchdowns_per_second
+
+    contacts = np.asarray(contacts, dtype=bool)
+    stats = contact_statistics(contacts, foot_names)
+    if len(contacts) < 2:
+        steps = transitions = float("nan")
+    else:
+        steps = float(np.mean(touchdowns_per_second(contacts, dt)))
+        transitions = float(np.sum(contacts[1:] & ~contacts[:-1]) / contacts.shape[1] / (len(contacts) * dt))
+    return {
+        "steps": int(len(contacts)),
+        "pairing": stats.pairing,
+        "duty": {leg: round(d, 2) for leg, d in stats.duty.items()},
+        "in_phase": ["-".join(pair) for pair in stats.in_phase],
+        "touchdowns_per_s": round(steps, 2),
+        "chatter_per_s": round(transitions - steps, 2),
+    }

@@ -17,11 +17,11 @@ import numpy as np
 from mushroom_loco.algorithms.ppo import BatchedPPO
 from mushroom_loco.environments import LocoEnv
 from mushroom_loco.environments.core.batched import BatchedLocoEnv
-from mushroom_loco.evaluation.walking import touchdowns_per_second
+from mushroom_loco.evaluation.footfalls import footfall_summary
 from mushroom_loco.experiments.apex import evaluation_env_options
 from mushroom_loco.plotting.__main__ import report
 from mushroom_loco.plotting.gait import gait_report
-from mushroom_loco.plotting.gait_pattern import contact_statistics, reference_contacts
+from mushroom_loco.plotting.gait_pattern import reference_contacts
 
 
 def deployment_contacts(
@@ -41,31 +41,6 @@ def deployment_contacts(
             break
     agent.deterministic = False
     return np.array(contacts)
-
-
-def contact_transitions_per_second(contacts: np.ndarray, dt: float) -> float:
-    """Mean over feet of every air → contact transition per second, one-step chatter included (what
-    this report counted as touchdowns before the debounced count below)."""
-    if len(contacts) < 2:
-        return float("nan")
-    downs = np.sum(contacts[1:] & ~contacts[:-1], axis=0)
-    return float(downs.mean() / (len(contacts) * dt))
-
-
-def gait_summary(contacts: np.ndarray, feet: tuple[str, ...], dt: float) -> dict:
-    """Pairing, duty factors and cadence: ``touchdowns_per_s`` counts a contact only after
-    ``MIN_AIR_TIME`` in the air, as the A1 and terrain evaluators do (a foot chattering off the
-    ground for one control step is no step); ``chatter_per_s`` is the rest of the transitions."""
-    stats = contact_statistics(contacts, feet)
-    steps = float(np.mean(touchdowns_per_second(contacts, dt))) if len(contacts) >= 2 else float("nan")
-    return {
-        "steps": int(len(contacts)),
-        "pairing": stats.pairing,
-        "duty": {leg: round(d, 2) for leg, d in stats.duty.items()},
-        "in_phase": ["-".join(pair) for pair in stats.in_phase],
-        "touchdowns_per_s": round(steps, 2),
-        "chatter_per_s": round(contact_transitions_per_second(contacts, dt) - steps, 2),
-    }
 
 
 def sim_to_sim(run_dir: Path, config: dict, n_worlds: int = 8, n_steps: int = 500) -> dict:
@@ -130,11 +105,13 @@ def main() -> None:
         env = LocoEnv.make(env_name, **options)
         dt, feet = env.info.dt, env.robot.feet
         contacts = deployment_contacts(agent, env_name, args.n_steps, seed=1, **options)
-        gaits[label] = gait_summary(contacts, feet, dt)
+        gaits[label] = footfall_summary(contacts, feet, dt)
         if args.sim2sim:
             engines[label] = sim_to_sim(run_dir, config)
         if env.reference is not None and f"reference/{env_name}" not in gaits:
-            gaits[f"reference/{env_name}"] = gait_summary(reference_contacts(env.reference.clip), feet, dt)
+            gaits[f"reference/{env_name}"] = footfall_summary(
+                reference_contacts(env.reference.clip), feet, dt
+            )
         if args.video:
             video_env = LocoEnv.make(env_name, seed=1, pushes=False)
             gait_report(agent, video_env, args.out / label.replace("/", "_"))
