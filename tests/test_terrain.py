@@ -112,6 +112,37 @@ def test_bad_terrain_options_are_refused():
         BatchedLocoEnv("UnitreeGo2.trot", 1, hooks=(TerrainCurriculum(),))
 
 
+def test_the_authors_rough_terrain_rewards_drop_the_height_penalty_and_pay_for_stumbles():
+    """go2_config.py's rough_terrain branch: no body-height penalty, stumble −0.2 in the task group,
+    ang_vel_xy −0.02 where the weights have it; flat-ground weights otherwise untouched."""
+    from types import SimpleNamespace
+
+    from mushroom_loco.environments.mdp.locomotion_rewards import Stumble
+
+    dt = 0.02
+    flat = BatchedLocoEnv("UnitreeGo2.trot", 1, terrain=SMALL, **OFF).core.reward.groups
+    rough = BatchedLocoEnv("UnitreeGo2.trot", 1, terrain=SMALL, rough_terrain_rewards=True, **OFF)
+    groups = rough.core.reward.groups
+    assert "body_height" in flat["task"] and "body_height" not in groups["task"]
+    assert groups["task"]["stumble"] == pytest.approx(-0.2 * dt)
+    assert {k: v for k, v in groups["task"].items() if k != "stumble"} == {
+        k: v for k, v in flat["task"].items() if k != "body_height"
+    }
+    assert groups["imitation"] == flat["imitation"]
+    code = BatchedLocoEnv(
+        "UnitreeGo2.trot", 1, terrain=SMALL, rough_terrain_rewards=True, reward_weights="code", **OFF
+    )
+    assert code.core.reward.groups["task"]["ang_vel_xy"] == pytest.approx(-0.02 * dt)
+    with pytest.raises(ValueError, match="pass terrain= too"):
+        BatchedLocoEnv("UnitreeGo2.trot", 1, rough_terrain_rewards=True, **OFF)
+    # a foot pushed sideways harder than 5x its load stumbles; one standing on a slope does not
+    forces = np.zeros((3, 4, 3))
+    forces[0, 2] = (60.0, 0.0, 10.0)  # world 0: a rear foot against a riser
+    forces[1, :] = (20.0, 10.0, 40.0)  # world 1: every foot loaded, with friction
+    ctx = SimpleNamespace(view=SimpleNamespace(foot_forces=forces))
+    np.testing.assert_array_equal(Stumble()(ctx), [1.0, 0.0, 0.0])
+
+
 def test_an_apex_run_on_terrain_logs_its_levels_and_evaluates_on_fixed_tiles(tmp_path):
     from mushroom_loco.experiments.apex import evaluation_env_options, experiment
     from mushroom_loco.experiments.common.runner import read_metrics
@@ -127,6 +158,15 @@ def test_an_apex_run_on_terrain_logs_its_levels_and_evaluates_on_fixed_tiles(tmp
     config = json.loads((tmp_path / "0" / "config.json").read_text())
     assert evaluation_env_options(config)["terrain"] == "rough"
     assert evaluation_env_options(config)["terrain_curriculum"] is False
+    # the authors' reading of terrain: recorded, pushes off, their rough-terrain rewards
+    assert config["terrain_reading"] == "authors" and config["pushes"] is False
+    assert evaluation_env_options(config)["rough_terrain_rewards"] is True
+    experiment(terrain="rough", terrain_reading="flat", results_dir=str(tmp_path / "flat"), **small)
+    flat = json.loads((tmp_path / "flat" / "0" / "config.json").read_text())
+    assert "terrain_reading" not in flat and flat["pushes"] is True  # as the runs of before the option
+    assert "rough_terrain_rewards" not in evaluation_env_options(flat)
+    with pytest.raises(ValueError, match="unknown terrain_reading 'lava'"):
+        experiment(terrain="rough", terrain_reading="lava", results_dir=str(tmp_path / "bad"), **small)
 
 
 def test_the_terrain_evaluator_reports_each_tile_a_standing_policy_never_crosses():

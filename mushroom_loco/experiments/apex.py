@@ -75,6 +75,7 @@ MDP_READINGS.register(
 # an actor blind to the phase has to keep the clip's time in its own gait to be paid by imitation
 MDP_READINGS.register("authors_phase", {**MDP_READINGS.get("authors"), "policy_phase": True})
 MDP_READINGS.register("v1", {})
+TERRAIN_READINGS = ("authors", "flat")
 AUTHORS_SKIPPED_EVAL_STEPS = 100
 REWARD_GROUPS = ("task", "imitation")
 STYLE_GROUPS = ("task", "style")  # the style reward in the imitation group's place
@@ -116,6 +117,8 @@ def evaluation_env_options(config: dict) -> dict:
     if "eval_pushes" in config:
         options["pushes"] = bool(config["eval_pushes"])
     options.update(terrain_evaluation(config.get("terrain", "")))
+    if config.get("terrain") and config.get("terrain_reading") == "authors":
+        options["rough_terrain_rewards"] = True
     if config.get("sampled_commands"):
         options["sampled_commands"] = True
     if "method" in config:
@@ -148,6 +151,7 @@ def experiment(
     eval_pushes: bool = False,
     pd_law: str = "python",
     terrain: str = "",
+    terrain_reading: str = "authors",
     sampled_commands: bool = False,
     init_policy: str = "",
     physics_threads: int = 1,
@@ -184,6 +188,11 @@ def experiment(
         terrain: empty (flat ground) or a terrain preset (rough | slopes | stairs | mixed,
             ``TERRAIN_PRESETS``): training with the curriculum, evaluation on the same grid with the
             tiles fixed (every world from level 0);
+        terrain_reading: authors | flat, the rewards and pushes on terrain (``TERRAIN_READINGS``):
+            authors, the rough_terrain branch of their go2_config.py (no body-height penalty,
+            stumble −0.2, ang_vel_xy −0.02 where the weights have it, no pushes in training);
+            flat, the flat-ground rewards and pushes (the terrain runs of before the option, which
+            resume with it);
         sampled_commands: commands drawn from the velocity ranges (vx 0.2-2 m/s, yaw ±1.5 rad/s,
             every 5 s) instead of the clip's, in training and evaluation (the multi-gait policy of
             Figure 14, swept by ``evaluation.multi_gait.velocity_sweep``);
@@ -207,8 +216,14 @@ def experiment(
     reading = MDP_READINGS.get(mdp)
     if mdp == "v1":  # not recorded: run folders of before the option hold this configuration
         arguments.pop("mdp")
+    if terrain_reading not in TERRAIN_READINGS:
+        raise ValueError(f"unknown terrain_reading {terrain_reading!r}; expected one of {TERRAIN_READINGS}")
+    rough_terrain = bool(terrain) and terrain_reading == "authors"
     if not terrain:  # flat ground: not recorded either
         arguments.pop("terrain")
+    if not rough_terrain:  # flat ground, or terrain runs of before the option
+        arguments.pop("terrain_reading")
+    pushes = arguments["pushes"] = pushes and not rough_terrain  # the authors push on flat ground only
     if not sampled_commands:  # the clip's commands: not recorded either
         arguments.pop("sampled_commands")
     if not init_policy:
@@ -242,6 +257,7 @@ def experiment(
         **reading,
         **method_env_options(chosen),
         **({"sampled_commands": True} if sampled_commands else {}),
+        **({"rough_terrain_rewards": True} if rough_terrain else {}),
     )
     skipped = min(AUTHORS_SKIPPED_EVAL_STEPS, n_eval_steps // 2) if authors_evaluation else 0
 

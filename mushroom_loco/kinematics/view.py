@@ -262,16 +262,24 @@ class StateView:
         return self.cached("foot_velocities", compute)
 
     def _live_foot_forces(self, datas: Sequence[mujoco.MjData]) -> np.ndarray:
-        feet = np.array([self.model.geom(name).id for name in self.robot.foot_geoms])
-        forces = np.zeros((len(datas), len(feet), 3))
+        """Only the contacts that touch a foot are asked for their force (found with numpy over the
+        contact arrays); each adds to its foot in contact order, geom1 (−) before geom2 (+)."""
+        foot_of_geom = np.full(self.model.ngeom, -1)  # geom id -> foot index (or -1)
+        for k, name in enumerate(self.robot.foot_geoms):
+            foot_of_geom[self.model.geom(name).id] = k
+        forces = np.zeros((len(datas), len(self.robot.foot_geoms), 3))
         local = np.zeros(6)
         for i, data in enumerate(datas):
-            for c in range(data.ncon):
-                contact = data.contact[c]
-                for geom, sign in ((contact.geom1, -1.0), (contact.geom2, 1.0)):
-                    hits = np.flatnonzero(feet == geom)
-                    if len(hits):
-                        mujoco.mj_contactForce(self.model, data, c, local)
-                        frame = contact.frame.reshape(3, 3)  # rows: normal, tangents (world)
-                        forces[i, hits[0]] += sign * (frame.T @ local[:3])
+            n = data.ncon
+            if not n:
+                continue
+            first, second = foot_of_geom[data.contact.geom1[:n]], foot_of_geom[data.contact.geom2[:n]]
+            frames = data.contact.frame[:n]
+            for c in np.flatnonzero((first >= 0) | (second >= 0)):
+                mujoco.mj_contactForce(self.model, data, int(c), local)
+                world = frames[c].reshape(3, 3).T @ local[:3]  # frame rows: normal, tangents (world)
+                if first[c] >= 0:
+                    forces[i, first[c]] += -1.0 * world
+                if second[c] >= 0:
+                    forces[i, second[c]] += world
         return forces

@@ -9,6 +9,8 @@ imitation terms read a ``ReferenceMotion`` hook passed as a parameter.
   feet_slip                 Σ_feet contact · ‖v_foot,xy‖ (negative weight)
   body_height               (h − h*)², h* fixed or the reference's height (negative weight)
   ang_vel_xy                ‖ω_xy‖² of the base (negative weight)
+  stumble                   1 where a foot pushes sideways more than 5× its normal load: a foot
+                            striking a riser or an obstacle's side (legged_gym's; negative weight)
   joint_acceleration        ‖(q̇_t − q̇_{t−1}) / dt‖² (negative weight; keeps q̇_{t−1} per world)
   imitation_joint_angles    exp(−mean_j (q_j − q_ref,j)² / σ), σ 0.01
   imitation_foot_positions  exp(−Σ_feet ‖p − p_ref‖² / σ), feet relative to the base in the
@@ -74,6 +76,20 @@ class BaseAngularVelocityXY(RewardTerm):
     def __call__(self, ctx: RewardContext) -> np.ndarray:
         view = ctx.view
         return np.sum(view.qvel[:, view.layout.base_ang_vel[:2]] ** 2, axis=-1)
+
+
+class Stumble(RewardTerm):
+    """legged_gym's stumble: 1 in the worlds where a foot's horizontal contact force exceeds
+    ``ratio`` times its vertical one (world frame), as when a swing foot hits a step's riser; a foot
+    standing on a slope is not stumbling (its reaction carries the weight, vertically)."""
+
+    def __init__(self, ratio: float = 5.0) -> None:
+        self.ratio = ratio
+
+    def __call__(self, ctx: RewardContext) -> np.ndarray:
+        forces = ctx.view.foot_forces
+        sideways = np.linalg.norm(forces[..., :2], axis=-1) > self.ratio * np.abs(forces[..., 2])
+        return np.any(sideways, axis=-1).astype(float)
 
 
 class JointAcceleration(RewardTerm):
@@ -147,6 +163,7 @@ for _name, _factory in {
     "feet_slip": FeetSlip,
     "body_height": BodyHeight,
     "ang_vel_xy": BaseAngularVelocityXY,
+    "stumble": Stumble,
     "joint_acceleration": JointAcceleration,
     "imitation_joint_angles": ImitationJointAngles,
     "imitation_foot_positions": ImitationFootPositions,

@@ -177,6 +177,22 @@ def reward_groups(weights: str, reference: ReferenceMotion | None) -> dict[str, 
     return {"task": task, "imitation": with_reference}
 
 
+# the authors' rough_terrain branch of go2_config.py, for every method's task group: no height
+# penalty (the ground under the base jumps at every step edge), stumble, a lighter ang_vel_xy
+ROUGH_TERRAIN_WEIGHTS = {"stumble": -0.2, "ang_vel_xy": -0.02}
+
+
+def rough_terrain_reward_groups(groups: dict[str, dict]) -> dict[str, dict]:
+    """``groups`` as the authors' code weights them on rough terrain: the body-height term dropped
+    from every group, stumble added to the task group, ang_vel_xy lightened where the weights have
+    it (the paper's Table 4 has none; ``ROUGH_TERRAIN_WEIGHTS``)."""
+    out = {name: {k: v for k, v in terms.items() if k != "body_height"} for name, terms in groups.items()}
+    out["task"]["stumble"] = ROUGH_TERRAIN_WEIGHTS["stumble"]
+    if "ang_vel_xy" in out["task"]:
+        out["task"]["ang_vel_xy"] = ROUGH_TERRAIN_WEIGHTS["ang_vel_xy"]
+    return out
+
+
 @register_environment
 class UnitreeGo2(LocoEnv):
     """The APEX study's Go2 environment.
@@ -223,6 +239,8 @@ class UnitreeGo2(LocoEnv):
             plane (``TERRAIN_PRESETS``: rough, slopes, stairs, mixed); each world on its own tile, moved
             by a ``TerrainCurriculum`` (``terrain_curriculum=False``: fixed tiles); the critic observes
             the ``height_scan``, the policy too with ``policy_height_scan``;
+        rough_terrain_rewards (bool, False): on terrain, the authors' rough-terrain weights
+            (``rough_terrain_reward_groups``: no body-height penalty, stumble −0.2, ang_vel_xy −0.02);
         timestep (float, 0.005), n_substeps (int, 4): APEX's 200 Hz physics, 50 Hz policy;
         **options: further ``WorldPieces`` fields (horizon, observation_noise ({group: {term: std}},
             none by default), ...).
@@ -257,6 +275,7 @@ class UnitreeGo2(LocoEnv):
         terrain: str | TerrainConfig | Terrain | None = None,
         terrain_curriculum: bool = True,
         policy_height_scan: bool = False,
+        rough_terrain_rewards: bool = False,
         timestep: float = 0.005,
         n_substeps: int = 4,
         **options,
@@ -322,11 +341,14 @@ class UnitreeGo2(LocoEnv):
             if tracker.options.max_pose_error is not None:
                 terminations = (PoseErrorTermination(tracker.options.max_pose_error),)
         control_dt = timestep * n_substeps
+        if rough_terrain_rewards and ground is None:
+            raise ValueError("rough_terrain_rewards are the authors' weights on terrain: pass terrain= too")
+        on_ground = rough_terrain_reward_groups if rough_terrain_rewards else (lambda groups: groups)
         if reward_weights == "deepmimic":  # APEX's task group (× dt) beside DeepMimic's per-step imitation
-            task_group = scaled_by(reward_groups("paper", reference), control_dt)["task"]
+            task_group = scaled_by(on_ground(reward_groups("paper", reference)), control_dt)["task"]
             reward = Reward(groups={"task": task_group, **deepmimic_reward_groups()})
         else:
-            reward = Reward(groups=scaled_by(reward_groups(reward_weights, reference), control_dt))
+            reward = Reward(groups=scaled_by(on_ground(reward_groups(reward_weights, reference)), control_dt))
         pieces = WorldPieces(
             robot=robot,
             control=PDControl(
