@@ -78,6 +78,41 @@ def test_the_curriculum_promotes_far_walkers_and_demotes_short_ones():
     np.testing.assert_array_equal(restored.commanded, curriculum.commanded)
 
 
+def test_the_legged_gym_curriculum_owes_the_whole_horizon_and_recycles_solvers():
+    """terrain_reading="authors": a world that fell after 2 s, 1.5 m walked of the 3 m it was asked
+    for, still owes the whole horizon's distance and is demoted; a world past the top row goes to a
+    random row below it; first rows are drawn from 0-5 (legged_gym's ``max_init_terrain_level``)."""
+    config = replace(SMALL, n_levels=10)
+    env = BatchedLocoEnv(
+        "UnitreeGo2.trot",
+        12,
+        seed=0,
+        terrain=config,
+        terrain_reading="authors",
+        reference_state_init=False,
+        **OFF,
+    )
+    curriculum = curriculum_of(env)
+    assert (curriculum.owed_distance, curriculum.past_top) == ("horizon", "random")
+    assert curriculum.levels.max() <= 5 and len(set(curriculum.levels)) > 1
+    env.reset()
+    curriculum.levels[:] = [3, 9] + [4] * 10
+    curriculum.last[:] = curriculum.start
+    curriculum.last[:2] += np.array([[1.5, 0.0], [config.tile_size / 2 + 0.1, 0.0]])
+    curriculum.commanded[:2], curriculum.elapsed[:2] = 3.0, 2.0  # 1.5 m/s for 2 s
+    env.reset(np.arange(12) < 2)
+    assert curriculum.levels[0] == 2  # 1.5 m < half of 1.5 m/s × the 20 s horizon
+    assert curriculum.levels[1] < 9  # the top row solved: sent below it
+    ours = curriculum_of(BatchedLocoEnv("UnitreeGo2.trot", 1, seed=0, terrain=config, **OFF))
+    assert (ours.owed_distance, ours.past_top, ours.max_initial_level) == ("elapsed", "stay", 0)
+    fixed = BatchedLocoEnv(
+        "UnitreeGo2.trot", 4, terrain=config, terrain_reading="authors", terrain_curriculum=False, **OFF
+    )
+    assert not curriculum_of(fixed).levels.any()  # evaluation tiles stay fixed from row 0
+    with pytest.raises(ValueError, match="owed_distance"):
+        TerrainCurriculum(owed_distance="forever")
+
+
 def test_the_height_scan_sees_a_step_ahead():
     flat = generate_terrain(replace(SMALL, types=("flat",), n_levels=1))
     heights = flat.heights.copy()
@@ -121,7 +156,7 @@ def test_the_authors_rough_terrain_rewards_drop_the_height_penalty_and_pay_for_s
 
     dt = 0.02
     flat = BatchedLocoEnv("UnitreeGo2.trot", 1, terrain=SMALL, **OFF).core.reward.groups
-    rough = BatchedLocoEnv("UnitreeGo2.trot", 1, terrain=SMALL, rough_terrain_rewards=True, **OFF)
+    rough = BatchedLocoEnv("UnitreeGo2.trot", 1, terrain=SMALL, terrain_reading="authors", **OFF)
     groups = rough.core.reward.groups
     assert "body_height" in flat["task"] and "body_height" not in groups["task"]
     assert groups["task"]["stumble"] == pytest.approx(-0.2 * dt)
@@ -130,11 +165,13 @@ def test_the_authors_rough_terrain_rewards_drop_the_height_penalty_and_pay_for_s
     }
     assert groups["imitation"] == flat["imitation"]
     code = BatchedLocoEnv(
-        "UnitreeGo2.trot", 1, terrain=SMALL, rough_terrain_rewards=True, reward_weights="code", **OFF
+        "UnitreeGo2.trot", 1, terrain=SMALL, terrain_reading="authors", reward_weights="code", **OFF
     )
     assert code.core.reward.groups["task"]["ang_vel_xy"] == pytest.approx(-0.02 * dt)
     with pytest.raises(ValueError, match="pass terrain= too"):
-        BatchedLocoEnv("UnitreeGo2.trot", 1, rough_terrain_rewards=True, **OFF)
+        BatchedLocoEnv("UnitreeGo2.trot", 1, terrain_reading="authors", **OFF)
+    with pytest.raises(ValueError, match="unknown terrain_reading 'lava'"):
+        BatchedLocoEnv("UnitreeGo2.trot", 1, terrain=SMALL, terrain_reading="lava", **OFF)
     # a foot pushed sideways harder than 5x its load stumbles; one standing on a slope does not
     forces = np.zeros((3, 4, 3))
     forces[0, 2] = (60.0, 0.0, 10.0)  # world 0: a rear foot against a riser
@@ -152,7 +189,7 @@ def test_an_apex_run_on_terrain_logs_its_levels_and_evaluates_on_fixed_tiles(tmp
     )
     experiment(terrain="rough", results_dir=str(tmp_path), **small)
     (row,) = read_metrics(tmp_path / "0")
-    assert row["terrain_level_mean"] == 0.0 and row["terrain_level_max"] == 0
+    assert 0 <= row["terrain_level_max"] <= 5  # the authors' first rows: 0-5
     import json
 
     config = json.loads((tmp_path / "0" / "config.json").read_text())
@@ -160,11 +197,13 @@ def test_an_apex_run_on_terrain_logs_its_levels_and_evaluates_on_fixed_tiles(tmp
     assert evaluation_env_options(config)["terrain_curriculum"] is False
     # the authors' reading of terrain: recorded, pushes off, their rough-terrain rewards
     assert config["terrain_reading"] == "authors" and config["pushes"] is False
-    assert evaluation_env_options(config)["rough_terrain_rewards"] is True
+    assert evaluation_env_options(config)["terrain_reading"] == "authors"
     experiment(terrain="rough", terrain_reading="flat", results_dir=str(tmp_path / "flat"), **small)
     flat = json.loads((tmp_path / "flat" / "0" / "config.json").read_text())
     assert "terrain_reading" not in flat and flat["pushes"] is True  # as the runs of before the option
-    assert "rough_terrain_rewards" not in evaluation_env_options(flat)
+    (row,) = read_metrics(tmp_path / "flat" / "0")
+    assert row["terrain_level_mean"] == 0.0 and row["terrain_level_max"] == 0
+    assert "terrain_reading" not in evaluation_env_options(flat)
     with pytest.raises(ValueError, match="unknown terrain_reading 'lava'"):
         experiment(terrain="rough", terrain_reading="lava", results_dir=str(tmp_path / "bad"), **small)
 

@@ -22,6 +22,7 @@ from mushroom_loco.algorithms.adversarial import DiscriminatorConfig
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
 from mushroom_loco.environments.mdp.randomization import APEX_RANDOMIZATION
+from mushroom_loco.environments.tasks.unitree_go2 import TERRAIN_READINGS
 from mushroom_loco.evaluation.tracking import TrackingEvaluator
 from mushroom_loco.experiments.common.options import HyperParameters
 from mushroom_loco.experiments.common.runner import check_counts
@@ -75,7 +76,6 @@ MDP_READINGS.register(
 # an actor blind to the phase has to keep the clip's time in its own gait to be paid by imitation
 MDP_READINGS.register("authors_phase", {**MDP_READINGS.get("authors"), "policy_phase": True})
 MDP_READINGS.register("v1", {})
-TERRAIN_READINGS = ("authors", "flat")
 AUTHORS_SKIPPED_EVAL_STEPS = 100
 REWARD_GROUPS = ("task", "imitation")
 STYLE_GROUPS = ("task", "style")  # the style reward in the imitation group's place
@@ -118,7 +118,7 @@ def evaluation_env_options(config: dict) -> dict:
         options["pushes"] = bool(config["eval_pushes"])
     options.update(terrain_evaluation(config.get("terrain", "")))
     if config.get("terrain") and config.get("terrain_reading") == "authors":
-        options["rough_terrain_rewards"] = True
+        options["terrain_reading"] = "authors"
     if config.get("sampled_commands"):
         options["sampled_commands"] = True
     if "method" in config:
@@ -190,7 +190,8 @@ def experiment(
             tiles fixed (every world from level 0);
         terrain_reading: authors | flat, the rewards and pushes on terrain (``TERRAIN_READINGS``):
             authors, the rough_terrain branch of their go2_config.py (no body-height penalty,
-            stumble −0.2, ang_vel_xy −0.02 where the weights have it, no pushes in training);
+            stumble −0.2, ang_vel_xy −0.02 where the weights have it, legged_gym's curriculum,
+            no pushes in training; ``UnitreeGo2``'s ``terrain_reading``);
             flat, the flat-ground rewards and pushes (the terrain runs of before the option, which
             resume with it);
         sampled_commands: commands drawn from the velocity ranges (vx 0.2-2 m/s, yaw ±1.5 rad/s,
@@ -257,7 +258,7 @@ def experiment(
         **reading,
         **method_env_options(chosen),
         **({"sampled_commands": True} if sampled_commands else {}),
-        **({"rough_terrain_rewards": True} if rough_terrain else {}),
+        **({"terrain_reading": "authors"} if rough_terrain else {}),
     )
     skipped = min(AUTHORS_SKIPPED_EVAL_STEPS, n_eval_steps // 2) if authors_evaluation else 0
 

@@ -53,22 +53,41 @@ class TerrainCurriculum(Hook):
     Args:
         max_initial_level (int, 0): first levels are drawn uniformly from 0 .. this;
         curriculum (bool, True): False keeps every world on its first tile (evaluation);
-        demote_fraction (float, 0.5): the share of the commanded distance below which a world moves down.
+        demote_fraction (float, 0.5): the share of the commanded distance below which a world moves down;
+        owed_distance (str, "elapsed"): the commanded distance a world is judged by: "elapsed", what
+            its commands asked for while the episode ran; "horizon", their mean speed over the whole
+            horizon (legged_gym's: an episode cut short by a fall still owes the full distance);
+        past_top (str, "stay"): a world promoted past the hardest row "stay"s on it, or goes to a
+            "random" row below it (legged_gym's).
     """
 
+    OWED_DISTANCES = ("elapsed", "horizon")
+    PAST_TOP = ("stay", "random")
+
     def __init__(
-        self, max_initial_level: int = 0, curriculum: bool = True, demote_fraction: float = 0.5
+        self,
+        max_initial_level: int = 0,
+        curriculum: bool = True,
+        demote_fraction: float = 0.5,
+        owed_distance: str = "elapsed",
+        past_top: str = "stay",
     ) -> None:
         if max_initial_level < 0 or not 0.0 < demote_fraction <= 1.0:
             raise ValueError(
                 f"TerrainCurriculum needs max_initial_level >= 0 and 0 < demote_fraction <= 1, "
                 f"got {max_initial_level} and {demote_fraction}"
             )
+        if owed_distance not in self.OWED_DISTANCES or past_top not in self.PAST_TOP:
+            raise ValueError(
+                f"TerrainCurriculum needs owed_distance in {self.OWED_DISTANCES} and past_top in "
+                f"{self.PAST_TOP}, got {owed_distance!r} and {past_top!r}"
+            )
         self.max_initial_level, self.curriculum, self.demote_fraction = (
             max_initial_level,
             curriculum,
             demote_fraction,
         )
+        self.owed_distance, self.past_top = owed_distance, past_top
 
     def bind(self, worlds: LocoWorlds) -> None:
         terrain = worlds.terrain
@@ -82,10 +101,20 @@ class TerrainCurriculum(Hook):
         self.start = np.zeros((n, 2))
         self.last = np.zeros((n, 2))  # where each world stood after its last step
         self.commanded = np.zeros(n)  # metres the commands of the running episode asked for
+        self.elapsed = np.zeros(n)  # seconds the running episode has lasted
+        self.horizon_s = worlds.horizon * worlds.dt
         self.walked_episode = np.zeros(n, dtype=bool)  # a world that has run an episode since binding
         self._xy = worlds.layout.base_pos[:2]
         self._z = int(worlds.layout.base_pos[2])
         worlds.hook_state["terrain_levels"] = self.levels
+
+    def __setstate__(self, state: dict) -> None:
+        """Curricula pickled before ``owed_distance`` and ``past_top`` existed resume as they ran."""
+        state.setdefault("owed_distance", "elapsed")
+        state.setdefault("past_top", "stay")
+        if "levels" in state:
+            state.setdefault("elapsed", np.zeros(len(state["levels"])))
+        self.__dict__.update(state)
 
     def on_reset(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
         if self.curriculum:
@@ -102,10 +131,12 @@ class TerrainCurriculum(Hook):
         worlds.refresh(ids)
         self.start[ids] = self.last[ids] = worlds.qpos[ids][:, self._xy]
         self.commanded[ids] = 0.0
+        self.elapsed[ids] = 0.0
         self.walked_episode[ids] = True
 
     def after_step(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
         self.commanded[ids] += np.linalg.norm(worlds.target_velocity[ids, :2], axis=1) * worlds.dt
+        self.elapsed[ids] += worlds.dt
         self.last[ids] = worlds.qpos[ids][:, self._xy]
 
     def _move(self, worlds: LocoWorlds, ids: np.ndarray) -> None:
@@ -114,9 +145,17 @@ class TerrainCurriculum(Hook):
         if not len(ran):
             return
         walked = np.linalg.norm(self.last[ran] - self.start[ran], axis=1)
+        owed = self.commanded[ran]
+        if self.owed_distance == "horizon":
+            owed = owed / np.maximum(self.elapsed[ran], 1e-9) * self.horizon_s
         up = walked > 0.5 * self.terrain.config.tile_size
-        down = ~up & (walked < self.demote_fraction * self.commanded[ran])
-        self.levels[ran] = np.clip(self.levels[ran] + up - down, 0, self.terrain.n_levels - 1)
+        down = ~up & (walked < self.demote_fraction * owed)
+        levels = self.levels[ran] + up - down
+        top = self.terrain.n_levels - 1
+        if self.past_top == "random":
+            for k in np.flatnonzero(levels > top):
+                levels[k] = worlds.rngs[ran[k]].integers(top + 1)
+        self.levels[ran] = np.clip(levels, 0, top)
 
     def mean_level(self) -> float:
         return float(self.levels.mean())
@@ -130,15 +169,21 @@ TERRAIN_PRESETS: dict[str, TerrainConfig] = {
 }
 
 
+# legged_gym's curriculum as the APEX authors' code runs it (max_init_terrain_level 5 of 10 rows)
+LEGGED_GYM_CURRICULUM = dict(max_initial_level=5, owed_distance="horizon", past_top="random")
+
+
 def terrain_option(
     terrain: str | TerrainConfig | Terrain | None,
     curriculum: bool = True,
     max_initial_level: int = 0,
     tracking: bool = False,
+    **curriculum_options,
 ) -> tuple[Terrain | None, tuple[Hook, ...]]:
     """(Terrain or None, hooks) of a task's ``terrain`` option: None (flat ground), a preset name
     of ``TERRAIN_PRESETS``, a ``TerrainConfig`` or a generated ``Terrain``. ``tracking``: the task
-    tracks a clip in the world, which terrain refuses (the clip's root positions are flat-ground ones)."""
+    tracks a clip in the world, which terrain refuses (the clip's root positions are flat-ground ones);
+    ``curriculum_options``: further ``TerrainCurriculum`` arguments (``LEGGED_GYM_CURRICULUM``)."""
     if terrain is None:
         return None, ()
     if tracking:
@@ -159,4 +204,4 @@ def terrain_option(
         raise ValueError(
             f"terrain must be None, a preset name, a TerrainConfig or a Terrain, got {terrain!r}"
         )
-    return terrain, (TerrainCurriculum(max_initial_level, curriculum),)
+    return terrain, (TerrainCurriculum(max_initial_level, curriculum, **curriculum_options),)

@@ -44,7 +44,7 @@ from mushroom_loco.environments.mdp.randomization import (
 from mushroom_loco.environments.mdp.rewards import Reward
 from mushroom_loco.environments.mdp.termination import FallLimits
 from mushroom_loco.environments.mdp.terrain import Terrain, TerrainConfig
-from mushroom_loco.environments.mdp.terrain_curriculum import terrain_option
+from mushroom_loco.environments.mdp.terrain_curriculum import LEGGED_GYM_CURRICULUM, terrain_option
 from mushroom_loco.environments.motion.go2_clips import reference_clip
 from mushroom_loco.environments.motion.multi_gait import MultiGaitReference
 from mushroom_loco.environments.motion.reference import ReferenceMotion
@@ -180,6 +180,7 @@ def reward_groups(weights: str, reference: ReferenceMotion | None) -> dict[str, 
 # the authors' rough_terrain branch of go2_config.py, for every method's task group: no height
 # penalty (the ground under the base jumps at every step edge), stumble, a lighter ang_vel_xy
 ROUGH_TERRAIN_WEIGHTS = {"stumble": -0.2, "ang_vel_xy": -0.02}
+TERRAIN_READINGS = ("flat", "authors")
 
 
 def rough_terrain_reward_groups(groups: dict[str, dict]) -> dict[str, dict]:
@@ -239,8 +240,11 @@ class UnitreeGo2(LocoEnv):
             plane (``TERRAIN_PRESETS``: rough, slopes, stairs, mixed); each world on its own tile, moved
             by a ``TerrainCurriculum`` (``terrain_curriculum=False``: fixed tiles); the critic observes
             the ``height_scan``, the policy too with ``policy_height_scan``;
-        rough_terrain_rewards (bool, False): on terrain, the authors' rough-terrain weights
-            (``rough_terrain_reward_groups``: no body-height penalty, stumble −0.2, ang_vel_xy −0.02);
+        terrain_reading (str, "flat"): on terrain, "flat" keeps the flat-ground rewards and our
+            curriculum; "authors" is their code's rough_terrain branch: its weights
+            (``rough_terrain_reward_groups``: no body-height penalty, stumble −0.2, ang_vel_xy −0.02)
+            and legged_gym's curriculum (``LEGGED_GYM_CURRICULUM``: first rows 0-5, the whole
+            horizon's distance owed, solvers of the top row sent to a random one);
         timestep (float, 0.005), n_substeps (int, 4): APEX's 200 Hz physics, 50 Hz policy;
         **options: further ``WorldPieces`` fields (horizon, observation_noise ({group: {term: std}},
             none by default), ...).
@@ -275,7 +279,7 @@ class UnitreeGo2(LocoEnv):
         terrain: str | TerrainConfig | Terrain | None = None,
         terrain_curriculum: bool = True,
         policy_height_scan: bool = False,
-        rough_terrain_rewards: bool = False,
+        terrain_reading: str = "flat",
         timestep: float = 0.005,
         n_substeps: int = 4,
         **options,
@@ -322,7 +326,19 @@ class UnitreeGo2(LocoEnv):
             hooks.append(ModelRandomizer(randomization, redraw="reset"))
         if pushes:
             hooks.append(VelocityPush() if pushes is True else pushes)
-        ground, terrain_hooks = terrain_option(terrain, terrain_curriculum, tracking=tracker is not None)
+        if terrain_reading not in TERRAIN_READINGS:
+            raise ValueError(
+                f"unknown terrain_reading {terrain_reading!r}; expected one of {TERRAIN_READINGS}"
+            )
+        rough = terrain_reading == "authors"
+        if rough and terrain is None:
+            raise ValueError("terrain_reading='authors' is how the authors run terrain: pass terrain= too")
+        ground, terrain_hooks = terrain_option(
+            terrain,
+            terrain_curriculum,
+            tracking=tracker is not None,
+            **(LEGGED_GYM_CURRICULUM if rough and terrain_curriculum else {}),
+        )
         hooks.extend(terrain_hooks)  # last: it moves the start state the others set onto its tile
         observes_phase = reference is not None and (policy_phase or bool(go2_task.gaits))
         policy = POLICY_TERMS + (("phase_linear",) if observes_phase else ())
@@ -341,9 +357,7 @@ class UnitreeGo2(LocoEnv):
             if tracker.options.max_pose_error is not None:
                 terminations = (PoseErrorTermination(tracker.options.max_pose_error),)
         control_dt = timestep * n_substeps
-        if rough_terrain_rewards and ground is None:
-            raise ValueError("rough_terrain_rewards are the authors' weights on terrain: pass terrain= too")
-        on_ground = rough_terrain_reward_groups if rough_terrain_rewards else (lambda groups: groups)
+        on_ground = rough_terrain_reward_groups if rough else (lambda groups: groups)
         if reward_weights == "deepmimic":  # APEX's task group (× dt) beside DeepMimic's per-step imitation
             task_group = scaled_by(on_ground(reward_groups("paper", reference)), control_dt)["task"]
             reward = Reward(groups={"task": task_group, **deepmimic_reward_groups()})
