@@ -58,7 +58,7 @@ def main() -> None:
     axes[1].legend(handles.values(), handles.keys(), loc="lower right", fontsize=8)
     fig.suptitle(
         "A1 straight, torque control, pure imitation (no task reward); dashed: R = 980, dotted: standing "
-        f"still\nthe thesis's VAILfO-TRPO reaches 980 (stochastic) at {THESIS_STEPS_TO_980 / 1e6:.2f} M steps",
+        f"still\nthe thesis's VAILfO-TRPO reaches 980 (stoch.) at {THESIS_STEPS_TO_980 / 1e6:.2f} M steps",
         fontsize=10,
     )
     fig.tight_layout()
