@@ -1,6 +1,8 @@
 """What terrain costs per control step: the Go2 trot on flat ground against the same task on the
 mixed terrain grid (height field collisions, heights under the base, the critic's height scan, the
-curriculum hook), N worlds, same actions, interleaved repeats; the ratio is the figure to read.
+curriculum hook; tiles fixed), and on it under the authors' reading (``terrain_reading="authors"``:
+the stumble term reads the feet's contact forces every step), N worlds, same actions, interleaved
+repeats; the ratios are the figures to read.
 
     python benchmarks/terrain_step.py [--worlds 32] [--steps 200] [--repeats 3] [--json out.json]
 """
@@ -16,6 +18,9 @@ import numpy as np
 from mushroom_loco.environments import BatchedLocoEnv
 
 OPTIONS = dict(pushes=False, randomization=None, reference_state_init=False)
+# the tiles fixed (every world on row 0 of its column), so that both terrain envs step the same ground:
+# the authors' curriculum would start worlds on rows 0-5
+FIXED_TILES = dict(terrain="mixed", terrain_curriculum=False)
 
 
 def time_steps(env: BatchedLocoEnv, actions: np.ndarray) -> float:
@@ -36,7 +41,16 @@ def main(argv: list[str] | None = None) -> dict:
     envs = {
         "flat": BatchedLocoEnv("UnitreeGo2.trot", args.worlds, seed=0, n_threads=1, **OPTIONS),
         "mixed terrain": BatchedLocoEnv(
-            "UnitreeGo2.trot", args.worlds, seed=0, n_threads=1, terrain="mixed", **OPTIONS
+            "UnitreeGo2.trot", args.worlds, seed=0, n_threads=1, **FIXED_TILES, **OPTIONS
+        ),
+        "mixed terrain, authors' reading": BatchedLocoEnv(
+            "UnitreeGo2.trot",
+            args.worlds,
+            seed=0,
+            n_threads=1,
+            terrain_reading="authors",
+            **FIXED_TILES,
+            **OPTIONS,
         ),
     }
     actions = np.random.default_rng(0).uniform(-0.3, 0.3, (args.steps, args.worlds, 12))
@@ -49,6 +63,9 @@ def main(argv: list[str] | None = None) -> dict:
         "worlds": args.worlds,
         "world_steps_per_s": {k: round(v) for k, v in rates.items()},
         "terrain_over_flat": round(rates["mixed terrain"] / rates["flat"], 3),
+        "authors_reading_over_terrain": round(
+            rates["mixed terrain, authors' reading"] / rates["mixed terrain"], 3
+        ),
     }
     print(json.dumps(result, indent=1))
     if args.json:
