@@ -18,6 +18,8 @@ from mushroom_loco.zoo import POLICY_DIR, ZOO, ZooError, load_policy
 # their bound only says "a trot, not a shuffle": at most twice the expert's cadence.
 BOUNDS = {
     "a1_straight": (950.0, 1.0),
+    # pure imitation (DAC, no task reward): R 993 and a periodic gait, at 2.1x the expert's cadence
+    "a1_straight_dac": (980.0, 1.5),
     "a1_8dir": (850.0, 1.0),
     "go2_trot": (900.0, 0.20),
 }

@@ -1,10 +1,11 @@
 """Put a finished run's best agent into the model zoo: its deployment weights, its start states,
 and a JSON card with the env, the training run's facts and the metrics measured here.
 
-    python -m mushroom_loco.zoo.export RUN_DIR --name a1_straight [--description TEXT]
+    python -m mushroom_loco.zoo.export RUN_DIR --name a1_straight [--description TEXT] [--epoch N]
 
 RUN_DIR is ``<results_dir>/<seed>`` of a ``fast_imitation`` or ``off_policy_imitation`` run (A1) or
-an ``apex`` run (Go2).
+an ``apex`` run (Go2). ``--epoch N`` ships that epoch's agent (``agent_epoch_N.pt``) instead of the
+run's best by its ``best_metric`` (e.g. the epoch whose gait scored best, ``R_gait``).
 """
 
 from __future__ import annotations
@@ -51,7 +52,9 @@ def start_states(dataset, fraction: float = START_FRACTION, stride: int = START_
     )
 
 
-def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 16) -> dict:
+def export(
+    run_dir: Path, name: str, description: str = "", n_eval_envs: int = 16, epoch: int | None = None
+) -> dict:
     from mushroom_loco.algorithms import load_agent_file
     from mushroom_loco.datasets import save_dataset
     from mushroom_loco.experiments.evaluation_envs import evaluation_env_options
@@ -61,7 +64,9 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
     env_name = config["env_name"]
     from mushroom_loco.experiments.common.checkpoints import verify_agent_file
 
-    agent = load_agent_file(verify_agent_file(run_dir / "agent_best.pt"))
+    agent_file = run_dir / ("agent_best.pt" if epoch is None else f"agent_epoch_{epoch}.pt")
+    agent = load_agent_file(verify_agent_file(agent_file))
+    chosen_epoch = best["epoch"] if epoch is None else epoch
     POLICY_DIR.mkdir(parents=True, exist_ok=True)
     agent.save(POLICY_DIR / f"{name}.pt", policy_only=True)
     card = {
@@ -91,11 +96,12 @@ def export(run_dir: Path, name: str, description: str = "", n_eval_envs: int = 1
         card["expert_gait"] = gait_statistics(clip, reference_contacts(clip))
     from mushroom_loco.experiments.common.runner import read_metrics
 
-    best_row = read_metrics(run_dir)[best["epoch"] - 1]
+    best_row = read_metrics(run_dir)[chosen_epoch - 1]
     card["training"] = {
         "experiment": config.get("algorithm") or config.get("method"),
         "run": str(run_dir),
-        "best_epoch": best["epoch"],
+        "best_epoch": chosen_epoch,
+        "chosen_by": best["metric"] if epoch is None else "epoch given to zoo.export",
         "env_steps_to_best": int(best_row["env_steps"]),
         "wall_time_to_best_s": float(best_row.get("wall_time", float("nan"))),
         "config": {k: v for k, v in config.items() if k not in ("results_dir",)},
@@ -124,8 +130,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--name", required=True)
     parser.add_argument("--description", default="")
     parser.add_argument("--eval-envs", type=int, default=16)
+    parser.add_argument("--epoch", type=int, default=None, help="ship agent_epoch_N.pt, not agent_best.pt")
     args = parser.parse_args(argv)
-    card = export(args.run_dir, args.name, args.description, args.eval_envs)
+    card = export(args.run_dir, args.name, args.description, args.eval_envs, args.epoch)
     print(json.dumps(card["metrics"], indent=1))
     return 0
 
