@@ -225,9 +225,7 @@ class StateView:
         datas = self.require("contacts (a live env or a dataset with 'contacts')", self.datas)
 
         def compute() -> np.ndarray:
-            foot_of_geom = np.full(self.model.ngeom, -1)  # geom id -> foot index (or -1)
-            for k, name in enumerate(self.robot.foot_geoms):
-                foot_of_geom[self.model.geom(name).id] = k
+            foot_of_geom = self._foot_of_geom()
             out = np.zeros((len(datas), len(self.robot.foot_geoms)), dtype=bool)
             for i, data in enumerate(datas):
                 n = data.ncon
@@ -261,12 +259,17 @@ class StateView:
 
         return self.cached("foot_velocities", compute)
 
+    def _foot_of_geom(self) -> np.ndarray:
+        """(ngeom,) the foot index of each geom, −1 for geoms that are no foot."""
+        foot_of_geom = np.full(self.model.ngeom, -1)
+        for k, name in enumerate(self.robot.foot_geoms):
+            foot_of_geom[self.model.geom(name).id] = k
+        return foot_of_geom
+
     def _live_foot_forces(self, datas: Sequence[mujoco.MjData]) -> np.ndarray:
         """Only the contacts that touch a foot are asked for their force (found with numpy over the
         contact arrays); each adds to its foot in contact order, geom1 (−) before geom2 (+)."""
-        foot_of_geom = np.full(self.model.ngeom, -1)  # geom id -> foot index (or -1)
-        for k, name in enumerate(self.robot.foot_geoms):
-            foot_of_geom[self.model.geom(name).id] = k
+        foot_of_geom = self._foot_of_geom()
         forces = np.zeros((len(datas), len(self.robot.foot_geoms), 3))
         local = np.zeros(6)
         for i, data in enumerate(datas):
