@@ -150,6 +150,21 @@ def test_experiment_command_line_parses_exactly_as_experiment_launcher(monkeypat
     assert parse_experiment_args(experiment, argv) == parse_args(experiment)
 
 
+def test_a_bare_bool_flag_means_true_and_explicit_values_parse_as_before():
+    """experiment_launcher's parser gives a bare ``--flag`` the option's default: ``--sampled_commands``
+    alone ran with False. Ours: True; ``--flag True|False`` (its SLURM scripts') unchanged."""
+    from mushroom_loco.experiments.apex import experiment
+
+    def parsed(*argv):
+        args = parse_experiment_args(experiment, list(argv))
+        return args["sampled_commands"], args["randomization"]
+
+    assert parsed() == (False, True)
+    assert parsed("--sampled_commands") == (True, True)
+    assert parsed("--sampled_commands", "False", "--randomization", "False") == (False, False)
+    assert parsed("--sampled_commands", "True", "--randomization") == (True, True)
+
+
 def test_docstring_texts_of_both_styles():
     def compact(a=1, b=2, c=3, **options):
         """Summary; not an entry.

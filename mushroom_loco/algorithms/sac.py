@@ -254,7 +254,9 @@ class SAC(Agent):
         self.critic_optimizer.step()
 
         new_a, log_p = self.actor(s, generator=self.generator)
+        self.critics.requires_grad_(False)  # the actor's loss needs dQ/da, not the critics' gradients
         q_new = torch.min(*(q(torch.cat([s, new_a], -1)).squeeze(-1) for q in self.critics))
+        self.critics.requires_grad_(True)
         actor_loss = (alpha * log_p - q_new).mean()
         self.actor_optimizer.zero_grad()
         actor_loss.backward()

@@ -8,7 +8,8 @@ parser here *is* theirs, built by experiment_launcher's own functions in the sam
 the ``help`` of its actions is filled in afterwards: per-option text from the function's docstring
 (``docstrings.option_texts``), the hyper-parameters' from their config fields
 (``function.hyper_parameter_help``, set by ``HyperParameters.expose``), and the default of each.
-Parsing, defaults and the call are unchanged.
+Parsing, defaults and the call are unchanged, but for one fix: a bare bool flag (``--sampled_commands``
+with no value) means True, where experiment_launcher's parser gave it the option's default.
 """
 
 from __future__ import annotations
@@ -55,6 +56,7 @@ def experiment_parser(function: Callable, prog: str | None = None) -> argparse.A
         formatter_class=HelpFormatter,
     )
     translate_experiment_params_to_argparse(parser, function)
+    _bare_flags_mean_true(parser, function)
     add_launcher_base_args(parser)
     parser.set_defaults(**get_experiment_default_params(function))
     hyper = getattr(function, "hyper_parameter_help", {})
@@ -70,6 +72,20 @@ def experiment_parser(function: Callable, prog: str | None = None) -> argparse.A
             )
         action.help = one_line(text).replace("%", "%%")
     return parser
+
+
+def _bare_flags_mean_true(parser: argparse.ArgumentParser, function: Callable) -> None:
+    """experiment_launcher gives a bare ``--flag`` of a bool option its default (``const=default``):
+    ``--sampled_commands`` alone silently ran with False. A bare flag now means True; ``--flag
+    False`` / ``--flag True`` (what its SLURM scripts write) parse as before."""
+    booleans = {
+        name
+        for name, parameter in inspect.signature(function).parameters.items()
+        if getattr(parameter.annotation, "__name__", parameter.annotation) in (bool, "bool")
+    }
+    for action in parser._actions:
+        if action.dest in booleans and action.nargs == "?":
+            action.const = True
 
 
 def parse_experiment_args(function: Callable, argv: list[str] | None = None, prog: str | None = None) -> dict:

@@ -211,7 +211,8 @@ class ExperimentRunner:
             rows.append(row)
             write_metrics(self.run_dir, rows)
             for key, value in row.items():
-                writer.add_scalar(key, value, state["env_steps"])
+                if np.isfinite(value):  # an undefined statistic (a gait period of no steps) stays in the CSV
+                    writer.add_scalar(key, value, state["env_steps"])
             writer.flush()
             self._update_best(trainer, epoch, row)
             if epoch % self.checkpoint_every == 0 or epoch == self.n_epochs:
