@@ -223,6 +223,7 @@ def test_the_terrain_evaluator_reports_each_tile_a_standing_policy_never_crosses
     assert set(metrics) == {"stairs_up@2", "rough@0"}
     for tile in metrics.values():
         assert tile["success_rate"] == 0.0 and tile["distance"] < 0.5 and tile["worlds"] == 2
+        assert tile["success_interval"][0] == 0.0 and 0.6 < tile["success_interval"][1] < 0.75  # 0 of 2
         # the gait's numbers per tile: a robot that stands hardly steps (it settles on its tile)
         assert tile["touchdowns_per_s"] < 1.0 and 0.0 <= tile["double_step_fraction"] <= 1.0
         assert isinstance(tile["pairing"], str)
@@ -230,6 +231,18 @@ def test_the_terrain_evaluator_reports_each_tile_a_standing_policy_never_crosses
     assert list(curriculum.levels) == [2, 0, 2, 0]
     with pytest.raises(ValueError, match="no tile"):
         TerrainEvaluator(env, [("lava", 0)])
+
+
+def test_the_wilson_interval_of_a_success_rate():
+    from mushroom_loco.evaluation.metrics import wilson_interval
+
+    low, high = wilson_interval(5, 8)
+    assert abs(low - 0.3057) < 1e-3 and abs(high - 0.8632) < 1e-3  # the textbook values
+    assert wilson_interval(0, 8)[0] == 0.0 and wilson_interval(8, 8)[1] == 1.0
+    narrow, wide = wilson_interval(16, 32), wilson_interval(4, 8)
+    assert narrow[1] - narrow[0] < wide[1] - wide[0]  # more worlds, a tighter rate
+    with pytest.raises(ValueError, match="successes <= trials"):
+        wilson_interval(9, 8)
 
 
 def test_a_terrain_run_starts_from_a_flat_ground_policy(tmp_path):

@@ -50,3 +50,15 @@ def episode_metrics(
                 metrics["R_gait"], touchdowns, expert_touchdowns
             )
     return metrics
+
+
+def wilson_interval(successes: int, trials: int, z: float = 1.96) -> tuple[float, float]:
+    """The Wilson score interval of a success rate (95 % at z = 1.96): a rate of a few worlds per tile
+    is a coarse estimate (5/8 spans 0.31-0.86), and unlike the normal approximation the interval stays
+    inside [0, 1] at 0/n and n/n."""
+    if trials < 1 or not 0 <= successes <= trials:
+        raise ValueError(f"need 0 <= successes <= trials and trials >= 1, got {successes} of {trials}")
+    p, z2 = successes / trials, z * z
+    centre = (p + z2 / (2 * trials)) / (1 + z2 / trials)
+    half = z / (1 + z2 / trials) * np.sqrt(p * (1 - p) / trials + z2 / (4 * trials * trials))
+    return float(max(0.0, centre - half)), float(min(1.0, centre + half))

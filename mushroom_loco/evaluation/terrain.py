@@ -1,6 +1,6 @@
 """How a policy fares on each kind of ground: worlds on fixed tiles of a terrain grid (one per
 (type, level) asked for), the deterministic policy walking at its commands, and per tile type and
-level the success rate (walked out of the tile's platform and across ``n_features`` stair steps or
+level the success rate (with its Wilson 95 % interval: a few worlds per tile give a coarse rate; walked out of the tile's platform and across ``n_features`` stair steps or
 equivalent distance of the tile, without falling), the distance walked, the fall rate and the
 episode length, and whether the gait survives the ground: touchdowns per second, periodicity and
 double steps (``gait.gait_metrics``, foot heights above the ground under each foot) and the feet's
@@ -17,6 +17,7 @@ import numpy as np
 
 from mushroom_loco.environments.mdp.terrain_curriculum import TerrainCurriculum
 from mushroom_loco.evaluation.gait import gait_metrics, mean_gait_metrics
+from mushroom_loco.evaluation.metrics import wilson_interval
 
 TILE_GAIT_KEYS = ("touchdowns_per_s", "periodicity", "double_step_fraction", "steps_per_stride")
 
@@ -121,6 +122,7 @@ class TerrainEvaluator:
             )
             metrics[f"{tile[0]}@{tile[1]}"] = {
                 "success_rate": float(success[worlds].mean()),
+                "success_interval": wilson_interval(int(success[worlds].sum()), int(worlds.sum())),
                 "distance": float(farthest[worlds].mean()),
                 "fall_rate": float(fell[worlds].mean()),
                 "episode_length": float(length[worlds].mean()),

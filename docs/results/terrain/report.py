@@ -137,13 +137,14 @@ def main() -> None:
     result = {"run": str(args.run_dir), "agent": str(agent_path), "tiles": per_tile, "flat": flat}
     (args.out / "terrain_eval.json").write_text(json.dumps(result, indent=1))
     lines = [
-        "| tile | feature | success | distance (m) | fall rate | touchdowns/s | periodicity | double steps "
+        "| tile | feature | success [95 %] | distance (m) | fall rate | touchdowns/s | periodicity | double steps "
         "| pairing |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for tile, row in per_tile.items():
         lines.append(
-            f"| {tile} | {row['feature']} | {row['success_rate']:.2f} | {row['distance']:.2f} | "
+            f"| {tile} | {row['feature']} | {row['success_rate']:.2f} "
+            f"[{row['success_interval'][0]:.2f}, {row['success_interval'][1]:.2f}] | {row['distance']:.2f} | "
             f"{row['fall_rate']:.2f} | {row.get('touchdowns_per_s', float('nan')):.2f} | "
             f"{row.get('periodicity', float('nan')):.2f} | "
             f"{row.get('double_step_fraction', float('nan')):.2f} | "
