@@ -6,8 +6,10 @@ agent's gait on flat ground beside it, the curriculum levels over training, and 
         outputs/apex_terrain/terrain___stairs/gait___trot/init___flat_apex/0 \\
         --out docs/results/terrain/trot_stairs --levels 2,4,5,7 [--agent agent_best.pt] [--video]
 
-``--agent`` may name an agent file outside the run (e.g. the flat-ground policy it started from) to
-measure the same tiles before fine-tuning.
+``--command V`` asks every world for V m/s forward, no yaw (a policy trained on sampled commands is
+judged at one speed; one trained on its clip's is asked a speed it never saw). ``--agent`` may name
+an agent file outside the run (e.g. the flat-ground policy it started from) to measure the same
+tiles before fine-tuning.
 """
 
 from __future__ import annotations
@@ -111,6 +113,13 @@ def main() -> None:
     parser.add_argument("--worlds", type=int, default=8, help="worlds per tile")
     parser.add_argument("--n_steps", type=int, default=500)
     parser.add_argument("--video", action="store_true", help="also a video and foot heights per tile")
+    parser.add_argument(
+        "--command",
+        type=float,
+        default=None,
+        help="a fixed forward command (m/s, no yaw) for every world instead of the run's own (the clip's, "
+        "or drawn from the ranges for a --sampled_commands run)",
+    )
     args = parser.parse_args()
     config = json.loads((args.run_dir / "config.json").read_text())
     terrain = config.get("terrain")
@@ -119,6 +128,11 @@ def main() -> None:
     agent_path = args.run_dir / args.agent if (args.run_dir / args.agent).exists() else Path(args.agent)
     agent = BatchedPPO.load(agent_path)
     options = {**evaluation_env_options(config), "pushes": False}
+    if args.command is not None:
+        from mushroom_loco.environments.mdp.commands import VelocityCommand
+
+        command = (args.command, args.command)
+        options.update(sampled_commands=True, commands=VelocityCommand(command, (0.0, 0.0), (0.0, 0.0)))
     types = TERRAIN_PRESETS[terrain].types
     tiles = [(kind, int(level)) for level in args.levels.split(",") for kind in types]
     env = BatchedLocoEnv(
@@ -137,8 +151,8 @@ def main() -> None:
     result = {"run": str(args.run_dir), "agent": str(agent_path), "tiles": per_tile, "flat": flat}
     (args.out / "terrain_eval.json").write_text(json.dumps(result, indent=1))
     lines = [
-        "| tile | feature | success [95 %] | distance (m) | fall rate | touchdowns/s | periodicity | double steps "
-        "| pairing |",
+        "| tile | feature | success [95 %] | distance (m) | fall rate | touchdowns/s | periodicity "
+        "| double steps | pairing |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for tile, row in per_tile.items():
