@@ -39,9 +39,13 @@ def _filled(agent: SAC, rng: np.random.Generator) -> SAC:
 def bench(n_updates: int, repeats: int) -> list[dict]:
     torch.set_num_threads(1)
     rng = np.random.default_rng(0)
-    info = MDPInfo(Box(-np.ones(OBS_DIM), np.ones(OBS_DIM)), Box(-np.ones(ACT_DIM), np.ones(ACT_DIM)), 0.99, 1000)
+    info = MDPInfo(
+        Box(-np.ones(OBS_DIM), np.ones(OBS_DIM)), Box(-np.ones(ACT_DIM), np.ones(ACT_DIM)), 0.99, 1000
+    )
     demos = Demonstrations(
-        rng.normal(size=(5000, OBS_DIM)), rng.normal(size=(5000, OBS_DIM)), rng.uniform(-1, 1, (5000, ACT_DIM))
+        rng.normal(size=(5000, OBS_DIM)),
+        rng.normal(size=(5000, OBS_DIM)),
+        rng.uniform(-1, 1, (5000, ACT_DIM)),
     )
     agents = {
         "SAC (no reward model)": SAC(info, absorbing_state=True),
@@ -72,7 +76,9 @@ def main() -> None:
     args = parser.parse_args()
     results = bench(args.updates, args.repeats)
     for row in results:
-        print(f"{row['agent']:24s} {row['updates_per_s']:8.1f} updates/s  ({row['ratio_to_sac']:.2f} of SAC's)")
+        print(
+            f"{row['agent']:24s} {row['updates_per_s']:8.1f} updates/s  ({row['ratio_to_sac']:.2f} of SAC's)"
+        )
     if args.json:
         meta = {"machine": platform.processor() or platform.machine(), "torch": torch.__version__}
         with open(args.json, "w") as f:

@@ -1,7 +1,8 @@
 """How a policy fares on each kind of ground: worlds on fixed tiles of a terrain grid (one per
 (type, level) asked for), the deterministic policy walking at its commands, and per tile type and
-level the success rate (with its Wilson 95 % interval: a few worlds per tile give a coarse rate; walked out of the tile's platform and across ``n_features`` stair steps or
-equivalent distance of the tile, without falling), the distance walked, the fall rate and the
+level the success rate (walked out of the tile's platform and across ``n_features`` stair steps or
+equivalent distance of the tile, without falling; with its Wilson 95 % interval, since a few worlds
+per tile give a coarse rate), the distance walked, the fall rate and the
 episode length, and whether the gait survives the ground: touchdowns per second, periodicity and
 double steps (``gait.gait_metrics``, foot heights above the ground under each foot) and the feet's
 pairing (``footfalls.contact_statistics``, of the tile's first world). The curriculum is
