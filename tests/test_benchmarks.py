@@ -65,3 +65,9 @@ def test_checkpoint_write_benchmark_smoke():
     )
     assert result["seconds"]["plain"] > 0 and result["seconds"]["manifest"] > 0
     assert result["manifest_over_plain"] > 0 and 0 < result["share_of_a_60s_epoch"] < 1
+
+
+def test_sac_update_benchmark_smoke():
+    rows = load_benchmark("sac_update").bench(n_updates=2, repeats=1)
+    assert [r["agent"] for r in rows] == ["SAC (no reward model)", "DAC (s, a)", "DACfO (s, s')"]
+    assert all(r["updates_per_s"] > 0 for r in rows) and rows[0]["ratio_to_sac"] == 1.0
