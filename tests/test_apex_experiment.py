@@ -94,6 +94,29 @@ def test_bad_options_are_refused_before_anything_runs(tmp_path):
         experiment(method="motion_imitation", results_dir=str(tmp_path), **TINY)
 
 
+def test_the_authors_code_randomization_is_a_recorded_option(tmp_path):
+    import json
+
+    from mushroom_loco.environments.mdp.perturbations import VelocityPush
+    from mushroom_loco.environments.mdp.randomization import APEX_CODE_RANDOMIZATION
+    from mushroom_loco.experiments.apex import evaluation_env_options
+
+    one = {**TINY, "n_epochs": 1, "n_iterations_per_epoch": 1}
+    experiment(dr_reading="code", results_dir=str(tmp_path / "code"), **one)
+    config = json.loads((tmp_path / "code" / "0" / "config.json").read_text())
+    assert config["dr_reading"] == "code"
+    assert evaluation_env_options(config)["randomization"] is APEX_CODE_RANDOMIZATION
+    experiment(results_dir=str(tmp_path / "paper"), **one)  # the default: not recorded, runs resume as before
+    paper = json.loads((tmp_path / "paper" / "0" / "config.json").read_text())
+    assert "dr_reading" not in paper and "randomization" not in evaluation_env_options(paper)
+    with pytest.raises(ValueError, match="dr_reading"):
+        experiment(dr_reading="table5", results_dir=str(tmp_path / "bad"), **one)
+    env = BatchedLocoEnv(
+        "UnitreeGo2.trot", 2, seed=0, randomization=APEX_CODE_RANDOMIZATION, pushes=VelocityPush(mode="set")
+    )
+    assert [type(h).__name__ for h in env.core.hooks].count("VelocityPush") == 1
+
+
 def _args(results_dir):
     run = {**TINY, "n_epochs": 4, "n_iterations_per_epoch": 3, "checkpoint_every": 1}
     return [sys.executable, "-m", "mushroom_loco.experiments.apex", "--results_dir", str(results_dir)] + [

@@ -206,6 +206,79 @@ def test_a_push_changes_the_base_velocity_by_the_drawn_amount():
     assert np.abs(push.last_push[1, :2]).max() <= 1.0 and abs(push.last_push[1, 2]) <= 0.5
 
 
+def test_the_authors_code_randomization_adds_a_point_mass_and_scales_the_links():
+    import mujoco
+
+    from mushroom_loco.environments.mdp.randomization import APEX_CODE_RANDOMIZATION, RandomizationRanges
+
+    nominal = LocoEnv.make("UnitreeGo2.trot", **QUIET).model
+    base = nominal.body("base").id
+    # a fixed draw: 2 kg at (0.2, 0.1, 0) in the base frame, every link x 1.1 and + 0.0625 kg
+    fixed = RandomizationRanges(
+        added_base_mass=(2.0, 2.0),
+        base_com=((0.2, 0.2), (0.1, 0.1), (0.0, 0.0)),
+        base_com_point_mass=True,
+        link_added_mass=(0.0625, 0.0625),
+        link_mass=(1.1, 1.1),
+    )
+    batched = BatchedLocoEnv("UnitreeGo2.trot", 2, seed=0, randomization=fixed, pushes=False)
+    batched.reset()
+    model = batched.core.models[1]
+    m0, c0, p = nominal.body_mass[base], nominal.body_ipos[base], np.array([0.2, 0.1, 0.0])
+    com = (m0 * c0 + 2.0 * p) / (m0 + 2.0)
+    np.testing.assert_allclose(model.body_ipos[base], com, atol=1e-12)  # moved by 2 / (m0 + 2) of p - c0
+    assert np.linalg.norm(com - c0) < 0.25 * np.linalg.norm(p - c0)
+    assert model.body_mass[base] == pytest.approx(m0 + 2.0 + 0.0625)
+
+    def world_inertia(model_, body):  # about the body's CoM, in the body frame
+        rotation = np.zeros(9)
+        mujoco.mju_quat2Mat(rotation, model_.body_iquat[body])
+        rotation = rotation.reshape(3, 3)
+        return rotation @ np.diag(model_.body_inertia[body]) @ rotation.T
+
+    def shifted(inertia, m, d):
+        return inertia + m * (d @ d * np.eye(3) - np.outer(d, d))
+
+    expected = shifted(world_inertia(nominal, base), m0, c0 - com) + shifted(np.zeros((3, 3)), 2.0, p - com)
+    scale = (m0 + 2.0 + 0.0625) / (m0 + 2.0)  # the per-body added mass scales the inertia along
+    np.testing.assert_allclose(world_inertia(model, base), expected * scale, atol=1e-9)
+    links = [b for b in range(1, nominal.nbody) if b != base and nominal.body_mass[b] > 0]
+    np.testing.assert_allclose(model.body_mass[links], nominal.body_mass[links] * 1.1 + 0.0625)
+    batched.reset()  # a redraw starts from the nominal model again: nothing compounds
+    np.testing.assert_allclose(
+        batched.core.models[1].body_mass[links], nominal.body_mass[links] * 1.1 + 0.0625
+    )
+    # the preset's draws lie in the code's ranges, and the robot stands on them
+    env = BatchedLocoEnv("UnitreeGo2.trot", 4, seed=1, randomization=APEX_CODE_RANDOMIZATION, pushes=False)
+    env.reset()
+    (randomizer,) = [h for h in env.core.hooks if type(h).__name__ == "ModelRandomizer"]
+    assert np.all(np.abs(randomizer.values["motor_offset"]) <= 0.035)
+    assert np.all((randomizer.values["kp"] >= 0.9) & (randomizer.values["kp"] <= 1.1))
+    shift = [np.linalg.norm(m.body_ipos[base] - c0) for m in env.core.models]
+    assert max(shift) < 0.06  # Table 5's ±20 cm read as the code does: a few cm of CoM
+    with pytest.raises(ValueError, match="give both ranges"):
+        RandomizationRanges(base_com=((0, 0),) * 3, base_com_point_mass=True)
+    with pytest.raises(ValueError, match="give one of them"):
+        RandomizationRanges(body_mass=(0.9, 1.1), link_mass=(0.9, 1.1))
+
+
+def test_the_authors_code_pushes_set_the_base_velocity():
+    from mushroom_loco.environments.mdp.perturbations import APEX_CODE_PUSH
+
+    push = VelocityPush(interval=0.1, max_xy=0.6, max_yaw=0.8, mode="set", all_axes=True)
+    batched = BatchedLocoEnv("UnitreeGo2.velocity", 2, seed=0, randomization=None, pushes=push)
+    batched.reset()
+    batched.step(np.zeros((2, 12)))
+    before = batched.qvel.copy()
+    push.on_interval(batched.core, np.array([1]))
+    np.testing.assert_allclose(batched.qvel[1, :6][[0, 1, 3, 4, 5]], push.last_push[1])  # set, not added
+    np.testing.assert_array_equal(batched.qvel[0], before[0])
+    assert np.abs(push.last_push[1, :2]).max() <= 0.6 and np.abs(push.last_push[1, 2:]).max() <= 0.8
+    assert APEX_CODE_PUSH == dict(interval=4.0, max_xy=0.6, max_yaw=0.8, mode="set", all_axes=True)
+    with pytest.raises(ValueError, match="mode"):
+        VelocityPush(mode="kick")
+
+
 def test_stock_mushroom_core_runs_and_batched_world_i_equals_single_env_seed_plus_i():
     class Zero(Agent):
         def __init__(self, info):

@@ -21,7 +21,8 @@ from mushroom_loco.algorithms.action_prior import ActionPriorSchedule
 from mushroom_loco.algorithms.adversarial import DiscriminatorConfig
 from mushroom_loco.algorithms.on_policy_runner import OnPolicyRunner
 from mushroom_loco.algorithms.ppo import BatchedPPO, PPOConfig
-from mushroom_loco.environments.mdp.randomization import APEX_RANDOMIZATION
+from mushroom_loco.environments.mdp.perturbations import APEX_CODE_PUSH, VelocityPush
+from mushroom_loco.environments.mdp.randomization import APEX_CODE_RANDOMIZATION, APEX_RANDOMIZATION
 from mushroom_loco.environments.tasks.unitree_go2 import TERRAIN_READINGS
 from mushroom_loco.evaluation.tracking import TrackingEvaluator
 from mushroom_loco.experiments.common.options import HyperParameters
@@ -77,6 +78,7 @@ MDP_READINGS.register(
 MDP_READINGS.register("authors_phase", {**MDP_READINGS.get("authors"), "policy_phase": True})
 MDP_READINGS.register("v1", {})
 AUTHORS_SKIPPED_EVAL_STEPS = 100
+DR_READINGS = ("paper", "code")  # domain randomization and pushes: Table 5, or the authors' go2_config.py
 REWARD_GROUPS = ("task", "imitation")
 STYLE_GROUPS = ("task", "style")  # the style reward in the imitation group's place
 BEST_METRICS = {"vel_rms": "min", "vel_x_rms": "min", "height_rms": "min", "episode_length": "max"}
@@ -114,6 +116,8 @@ def evaluation_env_options(config: dict) -> dict:
         options["pd_law"] = config["pd_law"]
     if config.get("randomization") is False:
         options["randomization"] = None
+    elif config.get("dr_reading") == "code":
+        options["randomization"] = APEX_CODE_RANDOMIZATION
     if "eval_pushes" in config:
         options["pushes"] = bool(config["eval_pushes"])
     options.update(terrain_evaluation(config.get("terrain", "")))
@@ -148,6 +152,7 @@ def experiment(
     reward_weights: str = "paper",
     randomization: bool = True,
     pushes: bool = True,
+    dr_reading: str = "paper",
     eval_pushes: bool = False,
     pd_law: str = "python",
     terrain: str = "",
@@ -183,6 +188,11 @@ def experiment(
         reward_weights: paper | paper_contacts (Table 4 and the clip's footfalls paid) | code;
         randomization: APEX's domain randomization in training (and evaluation);
         pushes: APEX's pushes in training;
+        dr_reading: paper | code, which domain randomization and pushes (``DR_READINGS``): paper,
+            Table 5 (CoM offsets of ±20 cm in full, motor strength, ±2 m/s pushes added every 5 s);
+            code, the authors' go2_config.py (``APEX_CODE_RANDOMIZATION``: the CoM range as the
+            position of the added base mass, link masses, Kp/Kd factors; ``APEX_CODE_PUSH``: the
+            velocity set to ±0.6 m/s every 4 s); recorded only for code (older runs resume as paper);
         eval_pushes: pushes while evaluating (off: Table 2 measures tracking, not recovery);
         pd_law: python | actuator, where the PD + prior law runs (``UnitreeGo2``);
         terrain: empty (flat ground) or a terrain preset (rough | slopes | stairs | mixed,
@@ -219,6 +229,10 @@ def experiment(
         arguments.pop("mdp")
     if terrain_reading not in TERRAIN_READINGS:
         raise ValueError(f"unknown terrain_reading {terrain_reading!r}; expected one of {TERRAIN_READINGS}")
+    if dr_reading not in DR_READINGS:
+        raise ValueError(f"unknown dr_reading {dr_reading!r}; expected one of {DR_READINGS}")
+    if dr_reading == "paper":  # not recorded: the runs of before the option
+        arguments.pop("dr_reading")
     rough_terrain = bool(terrain) and terrain_reading == "authors"
     if not terrain:  # flat ground: not recorded either
         arguments.pop("terrain")
@@ -253,7 +267,9 @@ def experiment(
     disc_record = {"discriminator": disc_config.to_dict()} if disc_config else {}
     env_options = dict(
         reward_weights=chosen.reward_weights or reward_weights,
-        randomization=APEX_RANDOMIZATION if randomization else None,
+        randomization=(APEX_CODE_RANDOMIZATION if dr_reading == "code" else APEX_RANDOMIZATION)
+        if randomization
+        else None,
         pd_law=pd_law,
         **reading,
         **method_env_options(chosen),
@@ -269,7 +285,10 @@ def experiment(
             n_eval_envs,
             seed,
             physics_threads,
-            train_options={"pushes": pushes, **({"terrain": terrain} if terrain else {})},
+            train_options={
+                "pushes": VelocityPush(**APEX_CODE_PUSH) if pushes and dr_reading == "code" else pushes,
+                **({"terrain": terrain} if terrain else {}),
+            },
             eval_options={"pushes": eval_pushes, **terrain_evaluation(terrain)},
             **env_options,
             **physics,

@@ -16,6 +16,15 @@ Parameters (``uniform(low, high)`` each; APEX Table 5's values in ``APEX_RANDOMI
                    actuators' gain/bias parameters
   motor_offset     rad added to each joint's PD target (``PDControl``), drawn per joint
   motor_strength   factor on each joint's torque (``PDControl``), drawn per joint
+  link_added_mass  kg added to every body's mass (inertia scaled along), drawn per body
+  link_mass        scale of each non-base body's mass and inertia, drawn per body
+  base_com_point_mass  read ``base_com`` as the authors' code does: the position (base frame) of a
+                   point mass ``added_base_mass``, the base's CoM and inertia following by the
+                   parallel-axis theorem — the CoM then moves by m_add / (m_base + m_add) of the
+                   offset (≤ 4.5 cm on the Go2), not by all of it (Table 5's ±20 cm read literally)
+
+``APEX_RANDOMIZATION`` is the paper's Table 5; ``APEX_CODE_RANDOMIZATION`` the authors' go2_config.py
+(``docs/apex_mdp.md`` §6, §8 #8).
 """
 
 from __future__ import annotations
@@ -32,7 +41,17 @@ if TYPE_CHECKING:
     from mushroom_loco.environments.core.worlds import LocoWorlds
 
 Range = tuple[float, float]
-_SCALAR_RANGES = ("body_mass", "added_base_mass", "friction", "kp", "kd", "motor_offset", "motor_strength")
+_SCALAR_RANGES = (
+    "body_mass",
+    "added_base_mass",
+    "friction",
+    "kp",
+    "kd",
+    "motor_offset",
+    "motor_strength",
+    "link_added_mass",
+    "link_mass",
+)
 
 
 @dataclass(frozen=True)
@@ -48,8 +67,15 @@ class RandomizationRanges:
     kd: Range | None = None  # scale
     motor_offset: Range | None = None  # rad, per joint
     motor_strength: Range | None = None  # factor, per joint
+    link_added_mass: Range | None = None  # kg, per body (every body)
+    link_mass: Range | None = None  # scale, per body (every body but the base)
+    base_com_point_mass: bool = False  # base_com: where added_base_mass sits, not the CoM's offset
 
     def __post_init__(self) -> None:
+        if self.base_com_point_mass and (self.base_com is None or self.added_base_mass is None):
+            raise ValueError("base_com_point_mass places added_base_mass at base_com: give both ranges")
+        if self.body_mass is not None and (self.link_mass is not None or self.link_added_mass is not None):
+            raise ValueError("body_mass and link_mass / link_added_mass both scale masses: give one of them")
         ranges = [(name, getattr(self, name)) for name in _SCALAR_RANGES]
         if self.base_com is not None:
             if len(self.base_com) != 3:
@@ -73,6 +99,23 @@ APEX_RANDOMIZATION = RandomizationRanges(
 )
 """APEX Table 5, redrawn at every reset; its pushes are ``perturbations.VelocityPush``."""
 
+APEX_CODE_RANDOMIZATION = RandomizationRanges(
+    added_base_mass=(-1.0, 2.0),
+    base_com=((-0.2, 0.2), (-0.1, 0.1), (-0.1, 0.1)),
+    base_com_point_mass=True,
+    link_added_mass=(-1.0 / 16, 2.0 / 16),
+    link_mass=(0.9, 1.1),
+    friction=(0.3, 1.25),
+    kp=(0.9, 1.1),
+    kd=(0.9, 1.1),
+    motor_offset=(-0.035, 0.035),
+)
+"""The authors' go2_config.py ``domain_rand`` (marmotlab/APEX HEAD): the added base mass as a point
+mass at the CoM range's position, every body's mass + U(−1/16, 2/16) kg and the links' × U(0.9, 1.1),
+Kp and Kd factors 0.9-1.1, motor offsets ±0.035 rad, no motor strength. Differences kept: redrawn at
+every reset (the code draws masses and friction once per env), and the links' inertias scale with
+their masses (the code changes masses only); its pushes are ``perturbations.APEX_CODE_PUSH``."""
+
 
 class ModelRandomizer(Hook):
     """Draws per-world model parameters; the values a world got are in ``self.values[name][i]``.
@@ -93,11 +136,19 @@ class ModelRandomizer(Hook):
             raise ValueError(
                 f"motor offset/strength randomization needs PD control, not {worlds.control.name!r}"
             )
+        if ranges.base_com_point_mass and worlds.backend != "mujoco":
+            raise ValueError(
+                "base_com_point_mass turns the base's principal axes (body_iquat) per world, which the "
+                f"{worlds.backend} backend does not take; use the mujoco backend or base_com as an offset"
+            )
         worlds.own_models()
         model, robot = worlds.model, worlds.robot
         self._bodies = np.array([model.body(name).id for name in ranges.bodies or (robot.base_body,)])
         self._base = model.body(robot.base_body).id
         self._base_nominal = (float(model.body_mass[self._base]), model.body_inertia[self._base].copy())
+        self._base_iquat = model.body_iquat[self._base].copy()
+        self._links = np.array([b for b in range(1, model.nbody) if b != self._base])  # 0 is the world
+        self._all_nominal = (model.body_mass.copy(), model.body_inertia.copy())
         self._nominal = {
             "mass": model.body_mass[self._bodies].copy(),
             "inertia": model.body_inertia[self._bodies].copy(),
@@ -144,7 +195,12 @@ class ModelRandomizer(Hook):
             model.body_inertia[self._base] = self._base_nominal[1] * mass / self._base_nominal[0]
         if r.base_com is not None:
             offset = self.values["base_com"][i] = [rng.uniform(*axis) for axis in r.base_com]
-            model.body_ipos[self._base] = nominal["com"] + offset
+            if r.base_com_point_mass:
+                self._add_point_mass(model, self.values["added_base_mass"][i], np.asarray(offset))
+            else:
+                model.body_ipos[self._base] = nominal["com"] + offset
+        if r.link_added_mass is not None or r.link_mass is not None:
+            self._draw_links(model, rng)
         if r.friction is not None:
             model.geom_friction[:, 0] = self.values["friction"][i] = rng.uniform(*r.friction)
         if r.kp is not None or r.kd is not None:
@@ -157,6 +213,48 @@ class ModelRandomizer(Hook):
         if r.motor_strength is not None:
             strengths = self.values["motor_strength"][i] = rng.uniform(*r.motor_strength, size=n_joints)
             worlds.control.motor_strengths[i] = strengths
+
+    def _add_point_mass(self, model, added: float, position: np.ndarray) -> None:
+        """The base as its nominal body plus a point mass ``added`` at ``position`` (base frame): the
+        combined CoM, and the inertia about it by the parallel-axis theorem, in principal axes."""
+        import mujoco
+
+        mass, diagonal = self._base_nominal
+        com = self._nominal["com"]
+        rotation = np.zeros(9)
+        mujoco.mju_quat2Mat(rotation, self._base_iquat)
+        rotation = rotation.reshape(3, 3)
+        total = mass + added
+        new_com = (mass * com + added * position) / total
+
+        def shifted(inertia: np.ndarray, m: float, offset: np.ndarray) -> np.ndarray:
+            return inertia + m * (offset @ offset * np.eye(3) - np.outer(offset, offset))
+
+        inertia = shifted(rotation @ np.diag(diagonal) @ rotation.T, mass, com - new_com)
+        inertia = inertia + shifted(np.zeros((3, 3)), added, position - new_com)
+        principal, axes = np.linalg.eigh(inertia)
+        if np.linalg.det(axes) < 0:  # a rotation, not a reflection
+            axes[:, 0] *= -1
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, axes.reshape(-1))
+        model.body_mass[self._base] = total
+        model.body_ipos[self._base] = new_com
+        model.body_inertia[self._base] = np.maximum(principal, 1e-6)
+        model.body_iquat[self._base] = quat
+
+    def _draw_links(self, model, rng: np.random.Generator) -> None:
+        """Every body's mass + U(link_added_mass) kg, each link's × U(link_mass); inertias follow."""
+        r, (masses, inertias) = self.ranges, self._all_nominal
+        base_drawn = r.added_base_mass is not None  # then this reset's base mass is already set
+        for body in np.append(self._links, self._base):
+            base = body == self._base
+            mass = model.body_mass[body] if base and base_drawn else masses[body]
+            inertia = model.body_inertia[body] if base and base_drawn else inertias[body]
+            new = mass * (rng.uniform(*r.link_mass) if r.link_mass is not None and not base else 1.0)
+            if r.link_added_mass is not None:
+                new = max(new + rng.uniform(*r.link_added_mass), 1e-3)
+            model.body_mass[body] = new
+            model.body_inertia[body] = inertia * (new / mass if mass > 0 else 1.0)
 
     def _set_gains(self, worlds: LocoWorlds, model, i: int, kp: float, kd: float) -> None:
         control = worlds.control
