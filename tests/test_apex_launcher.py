@@ -52,7 +52,8 @@ def load_launcher():
         ("multi_gait", 2, ["--env_name UnitreeGo2.gaits", "gait___gaits/method___motion_imitation"]),
         ("multi_gait_commands", 2, ["--env_name UnitreeGo2.gaits", "--sampled_commands True"]),
         ("adversarial", 10, ["gait___pace/method___amp_bce", "--method add", "--method deepmimic"]),
-        ("all", 45, ["grid___schedules/", "grid___table2/", "grid___table2_v1/", "grid___adversarial/"]),
+        ("dr_code", 4, ["--dr_reading code", "gait___pace/method___apex", "--n_epochs 30"]),
+        ("all", 49, ["grid___schedules/", "grid___table2/", "grid___table2_v1/", "grid___dr_code/"]),
     ],
 )
 def test_test_mode_writes_a_slurm_script_per_run_and_submits_nothing(
@@ -66,7 +67,7 @@ def test_test_mode_writes_a_slurm_script_per_run_and_submits_nothing(
     text = "\n".join(script.read_text() for script in scripts)
     assert "mushroom_loco/experiments/apex.py" in text and "--cpus-per-task 1" in text
     # the FULL schedule: 60 × 25 × 64 × 64 = 6.1 M samples per run; table2 at its results' 30 epochs
-    epochs = {"table2": 30, "multi_gait_commands": 40}.get(grid, 60)
+    epochs = {"table2": 30, "dr_code": 30, "multi_gait_commands": 40}.get(grid, 60)
     assert f"--n_epochs {epochs} --n_iterations_per_epoch 25 --n_envs 64 --n_steps_per_env 64" in text
     assert all(f"--seed {s}" in text for s in range(5))
     for piece in expected:

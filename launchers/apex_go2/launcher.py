@@ -15,11 +15,12 @@ pace × APEX, AMP (least squares), AMP
 (MimicKit's BCE), ADD and the DeepMimic tracking baseline (same clips, DR and task/regularization
 rewards: the paper's fair AMP); ``schedules`` the action prior's decay (exponential, cosine,
 discrete; APEX, trot); ``multi_gait`` the task ``UnitreeGo2.gaits`` × APEX and motion imitation;
-``multi_gait_commands`` the same with sampled velocity commands (Figure 14's sweep).
+``multi_gait_commands`` the same with sampled velocity commands (Figure 14's sweep); ``dr_code``
+APEX on the four gaits with the authors' code's randomization and pushes (``dr_reading="code"``).
 
 Schedule: the default is our CPU budget, not the paper's 1 k iterations × 4096 worlds: 60 epochs ×
 25 PPO iterations × 64 worlds × 64 steps (6.1 M samples, 25-45 min per run on one core; every
-epoch ends with a 16-world × 500-step evaluation, prior off); ``table2`` runs 30 epochs (3.07 M
+epoch ends with a 16-world × 500-step evaluation, prior off); ``table2`` and ``dr_code`` run 30 epochs (3.07 M
 samples, the budget of docs/results/apex_go2/authors), ``multi_gait_commands`` 40 (4.1 M).
 ``--paper`` runs the paper's sizes (4096 worlds × 24 steps × 1000 iterations; a GPU's budget,
 with ``--backend warp``). ``--quick`` is a smoke run (2 epochs × 2 iterations × 8 worlds × 16
@@ -110,6 +111,18 @@ GRIDS.register(
     ],
 )
 
+# APEX on the four gaits with the authors' code's domain randomization and pushes (docs/apex_mdp.md
+# §9, item 8) instead of Table 5's: the pace's short stance under ±2 m/s lateral kicks is the question
+GRIDS.register(
+    "dr_code",
+    [
+        dict(
+            gait__=g, method__="apex", env_name=f"UnitreeGo2.{g}", best_metric="vel_x_rms", dr_reading="code"
+        )
+        for g in GAITS
+    ],
+)
+
 # one core per run: physics and torch run single-threaded (the experiment's defaults)
 STUDY = Study(
     name="apex_go2",
@@ -122,7 +135,11 @@ STUDY = Study(
     memory_per_core=4000,
     hours=4,
     # the budgets docs/results/apex_go2/authors was measured at (3.07 M and 4.1 M samples per run)
-    full_by_grid={"table2": dict(n_epochs=30), "multi_gait_commands": dict(n_epochs=40)},
+    full_by_grid={
+        "table2": dict(n_epochs=30),
+        "dr_code": dict(n_epochs=30),
+        "multi_gait_commands": dict(n_epochs=40),
+    },
     paper=PAPER,
 )
 
