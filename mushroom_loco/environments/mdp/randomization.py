@@ -32,6 +32,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import mujoco
 import numpy as np
 
 from mushroom_loco.environments.mdp.control import PDControl, PositionControl
@@ -217,8 +218,6 @@ class ModelRandomizer(Hook):
     def _add_point_mass(self, model, added: float, position: np.ndarray) -> None:
         """The base as its nominal body plus a point mass ``added`` at ``position`` (base frame): the
         combined CoM, and the inertia about it by the parallel-axis theorem, in principal axes."""
-        import mujoco
-
         mass, diagonal = self._base_nominal
         com = self._nominal["com"]
         rotation = np.zeros(9)
