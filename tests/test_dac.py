@@ -261,3 +261,84 @@ def test_an_off_policy_run_extended_after_a_checkpoint_equals_the_longer_run(tmp
             return [{k: v for k, v in row.items() if k != "wall_time"} for row in csv.DictReader(f)]
 
     assert len(cells("whole")) == 3 and cells("extended") == cells("whole")
+
+
+def test_a_warm_start_takes_the_networks_and_acts_with_the_actor_from_the_first_step(tmp_path):
+    trained = SAC(info(), SMALL, seed=1)
+    trained.log_alpha.data.fill_(-1.5)
+    trained.save(tmp_path / "agent.pt")
+    agent = SAC(info(), SMALL, seed=2)
+    agent.warm_start(tmp_path / "agent.pt")
+    for ours, theirs in ((agent.actor, trained.actor), (agent.critics, trained.critics)):
+        for a, b in zip(ours.state_dict().values(), theirs.state_dict().values()):
+            assert torch.equal(a, b)
+    assert float(agent.log_alpha.detach()) == -1.5 and agent.buffer.n_added == 0
+    # the stochastic policy acts with the actor, not with the warm-up's uniform draws
+    generator = torch.Generator().set_state(agent.generator.get_state())
+    obs = np.zeros((4, 3), np.float32)
+    expected = trained.actor(torch.as_tensor(obs), False, generator)[0].detach().numpy()
+    np.testing.assert_array_equal(agent.draw_action(obs), expected)
+    assert not SAC(info(), SMALL, seed=2).warm_started  # a fresh agent still warms up uniformly
+
+
+def test_a_warm_start_refuses_deployment_files_and_other_agents(tmp_path):
+    from mushroom_loco.algorithms.checkpoint import CheckpointError
+
+    SAC(info(), SMALL).save(tmp_path / "actor.pt", policy_only=True)
+    SAC(info(), SMALL).save(tmp_path / "small.pt")
+    SAC(info(), SACConfig(actor_hidden=(32,), critic_hidden=(32,))).save(tmp_path / "other_sizes.pt")
+    SAC(info(), SMALL, absorbing_state=True).save(tmp_path / "absorbing.pt")
+    wide = MDPInfo(Box(-np.ones(3), np.ones(3)), Box(-2 * np.ones(2), 2 * np.ones(2)), 0.99, 100)
+    SAC(wide, SMALL).save(tmp_path / "wide_box.pt")
+    agent = SAC(info(), SMALL)
+    cases = {
+        "actor.pt": "deployment file",
+        "other_sizes.pt": "other network sizes",
+        "absorbing.pt": "absorbing_state=True",
+        "wide_box.pt": "another action box",
+    }
+    for name, message in cases.items():
+        with pytest.raises(CheckpointError, match=message):
+            agent.warm_start(tmp_path / name)
+    assert not agent.warm_started
+    with pytest.raises(FileNotFoundError, match="no checkpoint"):
+        agent.warm_start(tmp_path / "missing.pt")
+    agent.warm_start(tmp_path / "small.pt")
+    assert agent.warm_started
+
+
+def test_an_off_policy_run_warm_started_from_another_tasks_agent(tmp_path):
+    """The straight run's agent starts an 8-direction run; the file is recorded, a missing or
+    deployment file is refused before any run folder is written."""
+    import json
+
+    from mushroom_loco.algorithms.checkpoint import CheckpointError
+    from mushroom_loco.experiments.off_policy_imitation import experiment
+
+    experiment(algorithm="DAC", n_epochs=1, results_dir=str(tmp_path / "straight"), **TINY_RUN)
+    source = tmp_path / "straight" / "0" / "agent_best.pt"
+    row = experiment(
+        algorithm="DAC",
+        env_name="UnitreeA1.8dir.torque",
+        init_agent=str(source),
+        n_epochs=1,
+        results_dir=str(tmp_path / "8dir"),
+        **TINY_RUN,
+    )
+    assert np.isfinite(row["R_deterministic"])
+    config = json.loads((tmp_path / "8dir" / "0" / "config.json").read_text())
+    assert config["init_agent"] == str(source.resolve())
+    straight = json.loads((tmp_path / "straight" / "0" / "config.json").read_text())
+    assert "init_agent" not in straight  # runs from scratch record nothing new
+    with pytest.raises(FileNotFoundError, match="init_agent"):
+        experiment(init_agent=str(tmp_path / "nope.pt"), results_dir=str(tmp_path / "missing"), **TINY_RUN)
+    assert not (tmp_path / "missing").exists()
+    SAC.load(source).save(tmp_path / "actor.pt", policy_only=True)
+    with pytest.raises(CheckpointError, match="deployment file"):
+        experiment(
+            algorithm="DAC",
+            init_agent=str(tmp_path / "actor.pt"),
+            results_dir=str(tmp_path / "d"),
+            **TINY_RUN,
+        )
+    assert not (tmp_path / "d" / "0" / "config.json").exists()

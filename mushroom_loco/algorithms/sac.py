@@ -147,6 +147,8 @@ class SAC(Agent):
         seed (int, 0): seeds the actor's noise, the minibatches and the warm-up actions.
     """
 
+    warm_started = False  # set by ``warm_start``; a class default, so older pickled agents read False
+
     def __init__(
         self, mdp_info: MDPInfo, config: SACConfig | None = None, absorbing_state: bool = False, seed: int = 0
     ) -> None:
@@ -191,7 +193,7 @@ class SAC(Agent):
     def draw_action(self, state: np.ndarray) -> np.ndarray:
         single = np.ndim(state) == 1
         obs = np.atleast_2d(self.with_indicator(state))
-        if not self.deterministic and self.buffer.n_added < self.config.warmup:
+        if not self.deterministic and not self.warm_started and self.buffer.n_added < self.config.warmup:
             actions = self.rng.uniform(self.low, self.high, (len(obs), self.act_dim))
         else:
             with torch.no_grad():
@@ -304,6 +306,40 @@ class SAC(Agent):
         states = torch.as_tensor(np.repeat(absorbing, ABSORBING_SAMPLES, axis=0))
         _, log_p = self.actor(states, generator=self.generator)
         return (reward - alpha * log_p.mean()) / (1.0 - self.gamma)
+
+    def warm_start(self, path: str | Path) -> None:
+        """Start from a trained agent's actor, critics and temperature (a task curriculum: the straight
+        walker on the eight directions). Its actor acts from the first step, no uniform warm-up
+        actions; updates still wait for ``warmup`` transitions, so the critics first see the new
+        task's data. Optimizers, replay and (DAC's) discriminator start fresh.
+
+        Raises CheckpointError for a file that is not a SAC agent, a deployment file (the actor
+        alone: fresh critics would steer it anywhere), or one of other sizes, action box or
+        absorbing state."""
+        payload = load_checkpoint(path)
+        if payload.get("agent_class") not in SAC_FAMILY:
+            raise CheckpointError(f"{path} holds a {payload.get('agent_class')} agent, not a SAC agent")
+        if "critics" not in payload:
+            raise CheckpointError(
+                f"{path} is a deployment file (the actor alone); a warm start needs a run's agent "
+                "file with its critics (agent_best.pt or agent_epoch_<n>.pt of a run folder)"
+            )
+        if bool(payload["absorbing_state"]) != self.absorbing_state:
+            raise CheckpointError(
+                f"{path} has absorbing_state={payload['absorbing_state']}, this agent {self.absorbing_state}"
+            )
+        for name in ("centre", "half_range"):
+            theirs, ours = payload["actor"].get(name), getattr(self.actor, name)
+            if theirs is None or theirs.shape != ours.shape or not torch.equal(theirs, ours):
+                raise CheckpointError(f"{path} acts in another action box than this env's")
+        try:
+            self.actor.load_state_dict(payload["actor"])
+            self.critics.load_state_dict(payload["critics"])
+            self.target_critics.load_state_dict(payload["target_critics"])
+        except RuntimeError as error:  # torch names every mismatched tensor
+            raise CheckpointError(f"{path} has other network sizes than this agent: {error}") from error
+        self.log_alpha.data.copy_(payload["log_alpha"])
+        self.warm_started = True
 
     # saving ----------------------------------------------------------------------------------
     def save(self, path: str | Path, full_save: bool = False, policy_only: bool = False) -> Path:

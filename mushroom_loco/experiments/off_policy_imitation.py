@@ -65,6 +65,7 @@ def experiment(
     device: str = "",
     checkpoint_every: int = 10,
     best_metric: str = "R_deterministic",
+    init_agent: str = "",
     torch_threads: int = 1,
     seed: int = 0,
     results_dir: str = "./logs",
@@ -93,6 +94,9 @@ def experiment(
         checkpoint_every: epochs between agent files and resume checkpoints;
         best_metric: the metrics.csv column that picks agent_best.pt (R_deterministic,
             R_stochastic or their gait-weighted R_gait_*);
+        init_agent: a SAC-family agent file of an earlier run (``agent_best.pt``, ``agent_epoch_<n>.pt``)
+            whose actor, critics and temperature start this run (``SAC.warm_start``: a task
+            curriculum, e.g. the straight walker on ``8dir``); "" starts from scratch (not recorded);
         torch_threads: torch CPU threads;
         seed: seeds the env, the expert data, SAC and the discriminator;
         results_dir: run folder parent (the run is results_dir/<seed>);
@@ -101,6 +105,9 @@ def experiment(
     """
     arguments = {k: v for k, v in locals().items() if k != "options"}
     physics = physics_options(arguments)
+    arguments["init_agent"] = init_agent = _init_agent_path(init_agent)
+    if not init_agent:  # not recorded: the runs of before the option
+        arguments.pop("init_agent")
     hyper, labels = HYPER_PARAMETERS.split(options, known=inspect.signature(experiment).parameters)
     sac_config, disc_config = (HYPER_PARAMETERS.config(prefix, hyper) for prefix in ("sac_", "disc_"))
     algo = ALGORITHMS.get(algorithm)
@@ -126,6 +133,7 @@ def experiment(
         n_envs=n_envs,
         seed=seed,
         physics=physics,
+        init_agent=init_agent,
     )
     return run_study(arguments, record, BEST_METRICS, build, log=imitation_log_line)
 
@@ -141,6 +149,7 @@ def _build_trainer(
     n_envs: int,
     seed: int,
     physics: dict | None = None,
+    init_agent: str = "",
 ) -> OffPolicyTrainer:
     dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
     env = imitation_env(env_name, dataset, n_envs, n_envs > 1, seed, physics or {})
@@ -151,8 +160,20 @@ def _build_trainer(
         with_actions=not algo.state_only,
     )
     agent = algo(env.info, demos, sac_config, disc_config, seed=seed)
+    if init_agent:
+        agent.warm_start(init_agent)
     core = VectorCore(agent, env) if n_envs > 1 else Core(agent, env)
     return OffPolicyTrainer(agent, env, core, *steps, expert_touchdowns=expert_cadence(dataset))
+
+
+def _init_agent_path(init_agent: str) -> str:
+    """The warm start's agent file as an absolute path, checked before any work."""
+    if not init_agent:
+        return ""
+    path = Path(init_agent).expanduser().resolve()
+    if not path.is_file():
+        raise FileNotFoundError(f"init_agent {init_agent!r}: no such agent file (a run's agent_*.pt)")
+    return str(path)
 
 
 HYPER_PARAMETERS.expose(experiment)
