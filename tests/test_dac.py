@@ -342,3 +342,15 @@ def test_an_off_policy_run_warm_started_from_another_tasks_agent(tmp_path):
             **TINY_RUN,
         )
     assert not (tmp_path / "d" / "0" / "config.json").exists()
+
+
+def test_an_off_policy_run_in_the_heading_frame_records_it_and_observes_36_features(tmp_path):
+    import json
+
+    from mushroom_loco.experiments.off_policy_imitation import experiment
+
+    experiment(heading_frame=True, n_epochs=1, results_dir=str(tmp_path), **TINY_RUN)
+    config = json.loads((tmp_path / "0" / "config.json").read_text())
+    assert config["heading_frame"] is True
+    agent = SAC.load(tmp_path / "0" / "agent_best.pt")
+    assert agent.obs_dim == 36 + 1  # the heading-frame observation and DAC's absorbing indicator

@@ -340,3 +340,35 @@ def test_thesis_contact_model_is_an_option_and_stands():
     assert 0.22 < env.base_height < 0.3
     with pytest.raises(UnknownNameError, match="fast, thesis"):
         LocoEnv.make("UnitreeA1.straight.torque", contact_model="soft")
+
+
+def test_the_heading_frame_observation_sees_every_yaw_alike():
+    """``heading_frame=True`` (the thesis's future work): a state turned about z with its goal gives
+    the same 36-D observation; the thesis's world-frame one does not."""
+    from mushroom_loco.environments.mdp.initial_state import InitialState, rotate_state_yaw
+    from mushroom_loco.environments.tasks.unitree_a1 import HEADING_FRAME_PARTS
+
+    env = LocoEnv.make("UnitreeA1.8dir_any_yaw.torque", seed=0, heading_frame=True)
+    thesis = LocoEnv.make("UnitreeA1.8dir_any_yaw.torque", seed=0)
+    assert env.info.observation_space.shape == (36,) and env.observation.parts == HEADING_FRAME_PARTS
+    env.reset()
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        env.step(rng.uniform(-0.3, 0.3, 12))
+    state = InitialState(env.data.qpos.copy(), env.data.qvel.copy(), env.goal)
+    assert np.linalg.norm(state.qvel[:2]) > 0.01  # a moving base: the velocity must turn too
+    reference = env.obs_from_state(state.qpos, state.qvel, state.goal)
+    for angle in (0.7, -2.0, 3.1):
+        turned = rotate_state_yaw(state, env.core.layout, angle)
+        np.testing.assert_allclose(
+            env.obs_from_state(turned.qpos, turned.qvel, turned.goal), reference, atol=1e-9
+        )
+        world = thesis.obs_from_state(turned.qpos, turned.qvel, turned.goal)
+        assert np.abs(world - thesis.obs_from_state(state.qpos, state.qvel, state.goal)).max() > 0.1
+    # the goal's direction relative to the heading: yaw ψ, world direction θ -> (cos(θ-ψ), sin(θ-ψ), v)
+    yaw = quat_to_rpy(state.qpos[3:7])[2]
+    theta = np.arctan2(state.goal[1], state.goal[0])
+    goal_obs = reference[env.observation.slices["goal_heading"]]
+    np.testing.assert_allclose(goal_obs, [np.cos(theta - yaw), np.sin(theta - yaw), state.goal[2]], atol=1e-9)
+    with pytest.raises(ValueError, match="heading_frame=True sets the policy observation"):
+        LocoEnv.make("UnitreeA1.straight.torque", heading_frame=True, foot_forces=True)

@@ -66,6 +66,7 @@ def experiment(
     checkpoint_every: int = 10,
     best_metric: str = "R_deterministic",
     init_agent: str = "",
+    heading_frame: bool = False,
     torch_threads: int = 1,
     seed: int = 0,
     results_dir: str = "./logs",
@@ -97,6 +98,9 @@ def experiment(
         init_agent: a SAC-family agent file of an earlier run (``agent_best.pt``, ``agent_epoch_<n>.pt``)
             whose actor, critics and temperature start this run (``SAC.warm_start``: a task
             curriculum, e.g. the straight walker on ``8dir``); "" starts from scratch (not recorded);
+        heading_frame: the policy (and so the discriminator) observes the A1's heading-frame
+            observation (``unitree_a1.HEADING_FRAME_PARTS``: no yaw, the goal's direction relative to
+            the heading) instead of the thesis's world frame; False is not recorded;
         torch_threads: torch CPU threads;
         seed: seeds the env, the expert data, SAC and the discriminator;
         results_dir: run folder parent (the run is results_dir/<seed>);
@@ -108,6 +112,9 @@ def experiment(
     arguments["init_agent"] = init_agent = _init_agent_path(init_agent)
     if not init_agent:  # not recorded: the runs of before the option
         arguments.pop("init_agent")
+    if not heading_frame:  # not recorded: the runs of before the option
+        arguments.pop("heading_frame")
+    env_options = {**physics, **({"heading_frame": True} if heading_frame else {})}
     hyper, labels = HYPER_PARAMETERS.split(options, known=inspect.signature(experiment).parameters)
     sac_config, disc_config = (HYPER_PARAMETERS.config(prefix, hyper) for prefix in ("sac_", "disc_"))
     algo = ALGORITHMS.get(algorithm)
@@ -132,7 +139,7 @@ def experiment(
         steps=(n_steps_per_epoch, n_steps_per_fit, n_eval_episodes),
         n_envs=n_envs,
         seed=seed,
-        physics=physics,
+        env_options=env_options,
         init_agent=init_agent,
     )
     return run_study(arguments, record, BEST_METRICS, build, log=imitation_log_line)
@@ -148,11 +155,11 @@ def _build_trainer(
     steps: tuple[int, int, int],
     n_envs: int,
     seed: int,
-    physics: dict | None = None,
+    env_options: dict | None = None,
     init_agent: str = "",
 ) -> OffPolicyTrainer:
     dataset = demonstrations_for(env_name, *demonstrations, seed, run_dir)
-    env = imitation_env(env_name, dataset, n_envs, n_envs > 1, seed, physics or {})
+    env = imitation_env(env_name, dataset, n_envs, n_envs > 1, seed, env_options or {})
     check_action_mode(algo, dataset, env, env_name)
     demos = Demonstrations.from_trajectories(
         dataset,

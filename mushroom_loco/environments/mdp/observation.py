@@ -87,6 +87,12 @@ def base_rpy(view: StateView) -> np.ndarray:
     return view.rpy
 
 
+@observation_term("base_rp", lambda s: 2)
+def base_rp(view: StateView) -> np.ndarray:
+    """Roll and pitch without the yaw: for observations that must not depend on the heading."""
+    return view.rpy[:, :2]
+
+
 @observation_term("projected_gravity", lambda s: 3)
 def projected_gravity(view: StateView) -> np.ndarray:
     return -view.base_rotation[:, 2, :]  # Rᵀ·(0, 0, −1): minus the world z row of the base rotation
@@ -135,6 +141,24 @@ def base_ang_vel_world(view: StateView) -> np.ndarray:
 @observation_term("goal", lambda s: s.goal_dim)
 def goal(view: StateView) -> np.ndarray:
     return view.require("goal", view.goal)
+
+
+@observation_term("goal_heading", lambda s: s.goal_dim)
+def goal_heading(view: StateView) -> np.ndarray:
+    """The goal with its world-frame walking direction — the first two entries, (cos θ, sin θ) of
+    ``DirectionSpeedGoal`` — turned into the heading frame: (cos(θ − ψ), sin(θ − ψ), v) at yaw ψ, so
+    a policy need not work out θ − ψ from a yaw angle that wraps at ±π."""
+    goal = np.asarray(view.require("goal", view.goal), dtype=float)
+    if goal.shape[-1] < 2:
+        raise ValueError(
+            f"goal_heading needs a goal whose first two entries are a world xy direction, got {goal.shape}"
+        )
+    goal = np.array(
+        np.broadcast_to(goal, (len(view.qpos), goal.shape[-1]))
+    )  # one goal for all worlds, or one each
+    direction = np.concatenate([goal[:, :2], np.zeros((len(goal), 1))], axis=-1)
+    goal[:, :2] = view.to_heading(direction)[:, :2]
+    return goal
 
 
 @observation_term("last_action", lambda s: s.n_actions)

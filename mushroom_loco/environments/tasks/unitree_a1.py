@@ -33,6 +33,20 @@ so the thesis text's "−0.24" is an absolute trunk height of 0.19 m, not a drop
 let a robot lying on its belly, trunk at ~0.12 m, live for a whole episode). Standing: 0.27 m."""
 
 
+HEADING_FRAME_PARTS = (
+    "base_height",
+    "base_rp",
+    "joint_pos",
+    "base_lin_vel_heading",
+    "base_ang_vel",
+    "joint_vel",
+    "goal_heading",
+)
+"""The thesis's observation with nothing that depends on the yaw (its future work, section 6): roll
+and pitch without the yaw, the base velocity and the goal's direction in the heading frame (36-D).
+On ``8dir_any_yaw`` a policy then sees one start yaw as any other."""
+
+
 @dataclass(frozen=True)
 class WalkTask:
     directions: tuple[float, ...]
@@ -65,6 +79,8 @@ class UnitreeA1(LocoEnv):
         foot_forces (bool, False): append the thesis code's 12 foot-force features to the policy
             observation (49-D; ``foot_forces.ContactForceWindow``); the 37-D thesis observation stays
             available as the group "disc" (what its discriminator and dataset rows see);
+        heading_frame (bool, False): the policy observes ``HEADING_FRAME_PARTS`` (no yaw; velocity
+            and goal direction in the heading frame) instead of the thesis's world-frame 37-D;
         terrain (str | TerrainConfig | Terrain, None): ground instead of the plane (as ``UnitreeGo2``'s;
             the fall check's 0.19 m is then a height above the ground under the trunk);
         terrain_curriculum (bool, True): move the worlds' tiles by the distance they walk;
@@ -97,6 +113,7 @@ class UnitreeA1(LocoEnv):
         reward: dict[str, float] | None = None,
         fall_limits: FallLimits = THESIS_FALL_LIMITS,
         foot_forces: bool = False,
+        heading_frame: bool = False,
         reference=None,
         terrain=None,
         terrain_curriculum: bool = True,
@@ -124,7 +141,12 @@ class UnitreeA1(LocoEnv):
             )
         if foot_forces and "observation_parts" in options:
             raise ValueError("pass either foot_forces=True or observation_parts, not both")
-        policy, groups, hooks = DEFAULT_PARTS, {}, ()
+        if heading_frame and (foot_forces or reference is not None or "observation_parts" in options):
+            raise ValueError(
+                "heading_frame=True sets the policy observation; pass none of foot_forces, reference "
+                "or observation_parts with it"
+            )
+        policy, groups, hooks = (HEADING_FRAME_PARTS if heading_frame else DEFAULT_PARTS), {}, ()
         env_reward = Reward(reward)
         tracked = None
         if reference is not None:
