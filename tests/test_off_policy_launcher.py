@@ -27,7 +27,8 @@ def load_launcher():
         ("algorithms", 4, ["--algorithm VDAC", "algorithm___VDACfO", "UnitreeA1.straight.torque"]),
         ("tasks", 3, ["--env_name UnitreeA1.8dir_any_yaw.torque", "task___8dir_any_yaw"]),
         ("absorbing", 2, ["--sac_absorbing_value learned", "absorbing___exact"]),
-        ("all", 11, ["grid___control/", "grid___algorithms/", "grid___tasks/", "grid___absorbing/"]),
+        ("heading", 2, ["--heading_frame True", "observation___world", "--algorithm DAC"]),
+        ("all", 13, ["grid___control/", "grid___algorithms/", "grid___tasks/", "grid___heading/"]),
     ],
 )
 def test_each_grid_writes_a_script_per_run_and_seed(tmp_path, capsys, grid, n_configs, expected):

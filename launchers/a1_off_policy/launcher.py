@@ -9,7 +9,9 @@ Grids: ``control`` (section 5.1) torque vs position control on the straight task
 MPC expert's torques), DACfO, VDACfO (on (s, s')), torque, straight; ``tasks`` (section 5.3)
 straight, 8 directions, 8 directions regardless of yaw (torque); all DACfO with DAC's learned
 absorbing value (the configuration that reached R ≥ 980) unless the grid says otherwise;
-``absorbing`` that value against its closed form (torque, straight: docs/results/thesis_off_policy).
+``absorbing`` that value against its closed form (torque, straight: docs/results/thesis_off_policy);
+``heading`` DAC (s, a) on 8 directions regardless of yaw in the thesis's world-frame observation and
+in the heading frame (``heading_frame``: no yaw, the goal relative to the heading).
 Schedule: 50 epochs × 20 k steps (1 M), SAC updating every 4 transitions, 10 evaluation episodes
 per policy; ``--quick`` is a smoke run.
 """
@@ -67,6 +69,21 @@ GRIDS.register(
     [
         dict(absorbing__=v, env_name="UnitreeA1.straight.torque", sac_absorbing_value=v)
         for v in ("learned", "exact")
+    ],
+)
+
+# the final-goal task in the thesis's world-frame observation and in the heading frame (no yaw: the
+# thesis's future work), DAC (s, a) as the configuration that walked the straight task
+GRIDS.register(
+    "heading",
+    [
+        dict(
+            observation__=name,
+            env_name="UnitreeA1.8dir_any_yaw.torque",
+            algorithm="DAC",
+            heading_frame=name == "heading",
+        )
+        for name in ("world", "heading")
     ],
 )
 
