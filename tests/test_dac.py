@@ -354,3 +354,7 @@ def test_an_off_policy_run_in_the_heading_frame_records_it_and_observes_36_featu
     assert config["heading_frame"] is True
     agent = SAC.load(tmp_path / "0" / "agent_best.pt")
     assert agent.obs_dim == 36 + 1  # the heading-frame observation and DAC's absorbing indicator
+    from mushroom_loco.experiments.evaluation_envs import evaluation_env_options
+
+    assert evaluation_env_options(config) == {"heading_frame": True}  # the zoo's and play's env
+    assert evaluation_env_options({"env_name": "UnitreeA1.straight.torque"}) == {}

@@ -7,7 +7,7 @@ from __future__ import annotations
 def evaluation_env_options(config: dict) -> dict:
     """The env options of the run whose config.json is ``config``: a MAP run's (``map_g1``), an
     APEX run's (``apex``: it records a method), none for the thesis studies (their env name and
-    dataset are the whole env)."""
+    dataset are the whole env, unless a run observed in the A1's heading frame)."""
     if str(config.get("env_name", "")).startswith("UnitreeG1"):
         from mushroom_loco.experiments import map_g1
 
@@ -16,4 +16,4 @@ def evaluation_env_options(config: dict) -> dict:
         from mushroom_loco.experiments import apex
 
         return apex.evaluation_env_options(config)
-    return {}
+    return {"heading_frame": True} if config.get("heading_frame") else {}
