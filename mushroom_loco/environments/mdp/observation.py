@@ -153,9 +153,8 @@ def goal_heading(view: StateView) -> np.ndarray:
         raise ValueError(
             f"goal_heading needs a goal whose first two entries are a world xy direction, got {goal.shape}"
         )
-    goal = np.array(
-        np.broadcast_to(goal, (len(view.qpos), goal.shape[-1]))
-    )  # one goal for all worlds, or one each
+    # one goal shared by the worlds, or one each
+    goal = np.array(np.broadcast_to(goal, (len(view.qpos), goal.shape[-1])))
     direction = np.concatenate([goal[:, :2], np.zeros((len(goal), 1))], axis=-1)
     goal[:, :2] = view.to_heading(direction)[:, :2]
     return goal
