@@ -30,6 +30,10 @@ def read_run(folder: Path) -> tuple[str, list[dict], str]:
     label = config.get("algorithm", "DACfO")  # the first runs predate the option: DACfO
     if config.get("sac_absorbing_value", "learned") != "learned":
         label += f" ({config['sac_absorbing_value']} absorbing value)"
+    if config.get("heading_frame"):
+        label += ", heading frame"
+    if config.get("init_agent"):
+        label += ", warm start"
     with (folder / "metrics.csv").open() as f:
         rows = [{k: float(v) for k, v in row.items() if v not in ("", None)} for row in csv.DictReader(f)]
     return label, rows, task
