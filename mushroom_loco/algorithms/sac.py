@@ -316,9 +316,7 @@ class SAC(Agent):
         Raises CheckpointError for a file that is not a SAC agent, a deployment file (the actor
         alone: fresh critics would steer it anywhere), or one of other sizes, action box or
         absorbing state."""
-        payload = load_checkpoint(path)
-        if payload.get("agent_class") not in SAC_FAMILY:
-            raise CheckpointError(f"{path} holds a {payload.get('agent_class')} agent, not a SAC agent")
+        payload = _sac_payload(path)
         if "critics" not in payload:
             raise CheckpointError(
                 f"{path} is a deployment file (the actor alone); a warm start needs a run's agent "
@@ -363,9 +361,7 @@ class SAC(Agent):
 
     @classmethod
     def load(cls, path: str | Path) -> SAC:
-        payload = load_checkpoint(path)
-        if payload["agent_class"] not in SAC_FAMILY:
-            raise CheckpointError(f"{path} holds a {payload['agent_class']} agent, not a SAC agent")
+        payload = _sac_payload(path)
         config = payload["config"]
         config = SACConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in config.items()})
         # an agent to act with: no replay memory to speak of
@@ -381,3 +377,11 @@ class SAC(Agent):
             agent.log_alpha.data.copy_(payload["log_alpha"])
         agent.buffer.n_added = agent.config.warmup  # acts with its actor, not the warm-up's uniform draws
         return agent
+
+
+def _sac_payload(path: str | Path) -> dict:
+    """A SAC-family agent file's contents; CheckpointError for any other agent's file."""
+    payload = load_checkpoint(path)
+    if payload.get("agent_class") not in SAC_FAMILY:
+        raise CheckpointError(f"{path} holds a {payload.get('agent_class')} agent, not a SAC agent")
+    return payload
