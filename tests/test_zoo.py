@@ -21,6 +21,8 @@ BOUNDS = {
     # pure imitation (DAC, no task reward): R 993 and a periodic gait, at 2.1x the expert's cadence
     "a1_straight_dac": (980.0, 1.5),
     "a1_8dir": (850.0, 1.0),
+    # the thesis's final goal by pure imitation (DAC, heading frame): R 980 (16 worlds, min 953) at 1.7x
+    "a1_8dir_any_yaw_dac": (930.0, 1.5),
     "go2_trot": (900.0, 0.20),
 }
 REQUIRED = ("a1_straight", "a1_8dir", "go2_trot")
